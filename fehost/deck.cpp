@@ -72,13 +72,25 @@ class Reader {
       size_t cut = raw.find('!');
       std::string l = raw.substr(0, cut);
       bool only_space = l.find_first_not_of(" \t") == std::string::npos;
-      if (only_space && cut != std::string::npos) continue;  // comment record
+      if (only_space && cut != std::string::npos) {  // comment record: kept for notes
+        size_t b = cut + 1;
+        if (b < raw.size() && raw[b] == ' ') ++b;
+        comments_.emplace_back(raw, b);
+        continue;
+      }
       split(l, r.f);
       return true;
     }
     return false;
   }
   void unread() { --pos_; }
+
+  // The comment records skipped since the last call (text after "! ").
+  std::vector<std::string> take_comments() {
+    std::vector<std::string> c;
+    c.swap(comments_);
+    return c;
+  }
 
   // Raw text of a line (for the title).
   const std::string& raw(int line) const { return lines_[line - 1]; }
@@ -127,6 +139,7 @@ class Reader {
  private:
   std::string name_;
   std::vector<std::string> lines_;
+  std::vector<std::string> comments_;
   size_t pos_ = 0;
 };
 
@@ -272,6 +285,7 @@ class Parser {
     int l = 0, ng = 0, lg = 0;
     std::vector<int> last(nd, 0);
     std::vector<char> mask((size_t)nd * dk_.numnp, 0);
+    rd_.take_comments();
     auto apply = [&](int n, const std::vector<int>& fl) {
       for (int i = 0; i < nd; ++i) {
         if (fl[i] > 0) dk_.id[(size_t)nd * (n - 1) + i] = 1;
@@ -307,6 +321,7 @@ class Parser {
       last = fl;
       l = n;
     }
+    g.notes = rd_.take_comments();
     std::sort(g.nodes.begin(), g.nodes.end());
     g.nodes.erase(std::unique(g.nodes.begin(), g.nodes.end()), g.nodes.end());
     for (int n : g.nodes)
@@ -386,6 +401,7 @@ class Parser {
     m.defined = true;
     m.ma = (int)ma;
     m.line = head.line;
+    rd_.take_comments();
     Record r;
     do {
       r = need("the element type record 'USER n' after MATErial");
@@ -408,6 +424,7 @@ class Parser {
       }
       m.data.push_back(r);
     }
+    m.notes = rd_.take_comments();
   }
 
   void nhistory() {
@@ -433,10 +450,15 @@ class Parser {
 
   void mesh() {
     Record r;
+    rd_.take_comments();  // those before the control record
+    bool first = true;
     while (true) {
       if (!rd_.next(r))
         rd_.fail(rd_.last_line() + 1, "deck ended early: expected END of the mesh input");
       if (r.f.empty()) continue;
+      if (first) dk_.notes = rd_.take_comments();  // between the control record and the first command
+      first = false;
+      rd_.take_comments();  // comments elsewhere are not kept
       if (!is_alpha_record(r))
         rd_.fail(r.line, std::string("expected a mesh command (") + kMeshCommands + "), got '" + r.f[0] + "'");
       const std::string c = cmd4(r);

@@ -124,6 +124,9 @@ std::map<std::string, Key> key_table() {
                                          [](int i) { return i >= 1; });
   t["drive.retries"] = integer("an integer >= 0", [](Case& c) -> int& { return c.drive.retries; },
                                [](int i) { return i >= 0 && i <= 30; });
+  t["drive.tolerance"] = real("a number >= 0 and < 1 (0 = fehost's default 1e-16)",
+                              [](Case& c) -> double& { return c.drive.tolerance; },
+                              [](double d) { return d >= 0 && d < 1; });
   t["drive.line_search"] = {"yes or no", [](const std::string& v, Case& c) {
                                if (v == "yes" || v == "true" || v == "1") c.drive.line_search = true;
                                else if (v == "no" || v == "false" || v == "0") c.drive.line_search = false;

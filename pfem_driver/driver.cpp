@@ -214,14 +214,18 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
       spec.contact = contact_candidates(c, p, mesh, tool, du);
     }
     const auto t1 = clock::now();
-    std::string deck = write_deck(c, p, mesh, bc, spec);
     char dname[64];
     std::snprintf(dname, sizeof dname, "decks/step_%04d.inp", step + 1);
     const bool keep_deck = c.output.decks_every > 0 && (step + 1) % c.output.decks_every == 0;
-    if (keep_deck) write_file_atomic(out + "/" + dname, deck);
+    // the deck in memory; its text only when it is kept.  A deck not kept is
+    // named "step_NNNN.inp (in memory)" in fehost's messages; their line
+    // numbers are those of its text (= the failed-step deck, if it fails)
+    const fehost::Deck deck =
+        build_deck(c, p, mesh, bc, spec, keep_deck ? out + "/" + dname : std::string(dname + 6) + " (in memory)");
+    if (keep_deck) write_file_atomic(out + "/" + dname, fehost::format_deck(deck));
     const double t_deck = secs(t1);
     const auto t2 = clock::now();
-    fehost::RunResult r = solve_deck(deck, keep_deck ? out + "/" + dname : dname);
+    fehost::RunResult r = solve_deck(deck);
     const double t_solve = secs(t2);
     if (hooks.on_solved) hooks.on_solved(step + 1, deck, r);
     if (!r.ok) {
@@ -238,7 +242,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
       o << "; " << c.drive.retries << " retries exhausted, stopping at u = " << u;
       char fname[64];
       std::snprintf(fname, sizeof fname, "decks/step_%04d_failed.inp", step + 1);
-      write_file_atomic(out + "/" + fname, deck);  // the failing deck, for `fehost` by hand
+      write_file_atomic(out + "/" + fname, fehost::format_deck(deck));  // the failing deck, for `fehost` by hand
       o << "; its deck: " << out << "/" << fname;
       say(o.str());
       S.exit_code = 3;

@@ -30,8 +30,9 @@ struct RunSummary {
 };
 
 struct RunHooks {
-  // called after each solve attempt with the step number, the deck text and the result
-  std::function<void(int, const std::string&, const fehost::RunResult&)> on_solved;
+  // called after each solve attempt with the step number, the deck (in memory;
+  // fehost::format_deck gives its text) and the result
+  std::function<void(int, const fehost::Deck&, const fehost::RunResult&)> on_solved;
   // called after each converged step, before the particle update: the step
   // number, the particles at the step start, the step's mesh and the result
   std::function<void(int, const Particles&, const Mesh&, const fehost::RunResult&)> on_step;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <unordered_map>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 
 #include "fehost/deck.hpp"
@@ -135,138 +136,139 @@ std::vector<int> contact_candidates(const Case& c, const Particles& p, const Mes
 }
 
 namespace {
-struct Out {
-  std::string s;
-  char b[96];
-  void f(const char* fmt, double v) { s.append(b, std::snprintf(b, sizeof b, fmt, v)); }
-  void line(const char* t) { s += t; }
-  void g(double v) {  // shortest representation that round-trips exactly
-    b[0] = ',', b[1] = ' ';
-    auto r = std::to_chars(b + 2, b + sizeof b, v);
-    s.append(b, r.ptr - b);
-  }
-  void i(long v) {
-    auto r = std::to_chars(b, b + sizeof b, v);
-    s.append(b, r.ptr - b);
-  }
-};
+std::string num(double v) {  // shortest representation that round-trips exactly
+  char b[40];
+  auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
+fehost::Command cmd(const char* name, const char* opt = "", int nv = 0, double v0 = 0) {
+  fehost::Command c;
+  c.name = name;
+  c.opt = opt;
+  if (nv > 0) c.v[0] = v0, c.has_v[0] = true;
+  return c;
+}
+std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt(const char* f, ...) {
+  char b[512];
+  va_list ap;
+  va_start(ap, f);
+  int n = std::vsnprintf(b, sizeof b, f, ap);
+  va_end(ap);
+  return std::string(b, std::min<int>(n, sizeof b - 1));
+}
 }  // namespace
 
-std::string write_deck(const Case& c, const Particles& p, const Mesh& m, const Bc& bc, const DeckSpec& spec) {
-  const long numnp = (long)p.size();
-  const long nt = (long)m.tri.size(), nc = (long)spec.contact.size();
+fehost::Deck build_deck(const Case& c, const Particles& p, const Mesh& m, const Bc& bc, const DeckSpec& spec,
+                        const std::string& name) {
+  const int np = (int)p.size();
+  const int nt = (int)m.tri.size(), nc = (int)spec.contact.size();
   const bool contact = spec.tool && nc > 0;
-  Out o;
-  o.s.reserve(numnp * 330 + nt * 40 + 4096);
-  o.line("FEAP * * pfemcut step ");
-  o.i(spec.step);
-  o.line(": ");
-  o.line(c.title.c_str());
-  o.line("\n");
-  // control record: numnp numel nummat ndm ndf nen
-  o.line("  ");
-  o.i(numnp), o.line(", "), o.i(nt + (contact ? nc : 0)), o.line(", "), o.i(contact ? 2 : 1);
-  o.line(", 2, 2, 3\n");
-  {
-    char b[512];
-    std::snprintf(b, sizeof b,
-                  "! drive before this step u = %.17g, increment du = %.17g; H = %.17g, alpha = %.17g\n"
-                  "! %ld particles, %ld triangles, %ld without an element (held), %ld contact candidates\n\n",
-                  spec.u0, spec.du, p.H, c.alpha, numnp, nt, (long)m.unmeshed.size(), nc);
-    o.line(b);
+  fehost::Deck d;
+  d.file = name;
+  d.title = "pfemcut step " + std::to_string(spec.step) + ": " + c.title;
+  d.notes = {
+      "drive before this step u = " + num(spec.u0) + ", increment du = " + num(spec.du) + "; H = " + num(p.H) +
+          ", alpha = " + num(c.alpha),
+      fmt("%d particles, %d triangles, %zu without an element (held), %d contact candidates", np, nt,
+          m.unmeshed.size(), nc),
+      fmt("the increment is applied as prop(t) = t (PROP 1) over %d TIME step(s) of dt = 1/%d", c.drive.substeps,
+          c.drive.substeps)};
+  d.numnp = np;
+  d.numel = nt + (contact ? nc : 0);
+  d.nummat = contact ? 2 : 1;
+  d.ndm = 2, d.ndf = 2, d.nen = 3;
+  d.x.resize(2 * (size_t)np);
+  for (int n = 0; n < np; ++n) d.x[2 * n] = p.x[n].x(), d.x[2 * n + 1] = p.x[n].y();
+  d.has_x.assign(np, 1);
+  d.ix.resize(3 * (size_t)d.numel);
+  d.mat.resize(d.numel);
+  d.elem_line.resize(d.numel);
+  for (int e = 0; e < nt; ++e) {
+    for (int k = 0; k < 3; ++k) d.ix[3 * e + k] = m.tri[e][k] + 1;
+    d.mat[e] = 1;
   }
-  o.line("MATErial,1\n  USER,1\n  ");  // E nu sigma_iy k m (eq. 22)
+  if (contact)
+    for (int k = 0; k < nc; ++k) {
+      const int e = nt + k;
+      d.ix[3 * e] = spec.contact[k] + 1, d.ix[3 * e + 1] = d.ix[3 * e + 2] = 0;
+      d.mat[e] = 2;
+    }
+  d.mats.resize(d.nummat);
   {
-    char b[256];
-    std::snprintf(b, sizeof b, "%.17g, %.17g, %.17g, %.17g, %.17g\n\n", c.material.E, c.material.nu,
-                  c.material.sy, c.material.k, c.material.m);
-    o.line(b);
+    fehost::Material& j2 = d.mats[0];  // E nu sigma_iy k m (eq. 22)
+    j2.ma = 1, j2.user = 1, j2.defined = true;
+    j2.data.resize(1);
+    j2.data[0].f = {num(c.material.E), num(c.material.nu), num(c.material.sy), num(c.material.k), num(c.material.m)};
   }
   if (contact) {
     const pfem_contact_params& t = *spec.tool;
-    char b[512];
-    std::snprintf(b, sizeof b,
-                  "MATErial,2\n  USER,2\n  %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g\n"
-                  "! tip_x tip_y rake clearance edge_radius face_length penalty\n\n",
-                  t.tip_x, t.tip_y, t.rake_deg, t.clearance_deg, t.edge_radius, t.face_length, t.eps);
-    o.line(b);
+    fehost::Material& tm = d.mats[1];
+    tm.ma = 2, tm.user = 2, tm.defined = true;
+    tm.notes = {"tip_x tip_y rake clearance edge_radius face_length penalty"};
+    tm.data.resize(1);
+    tm.data[0].f = {num(t.tip_x), num(t.tip_y), num(t.rake_deg), num(t.clearance_deg), num(t.edge_radius),
+                    num(t.face_length), num(t.eps)};
   }
-  o.line("COORdinates\n");
-  for (long n = 0; n < numnp; ++n) {
-    o.line("  "), o.i(n + 1), o.line(", 0");
-    o.g(p.x[n].x()), o.g(p.x[n].y());
-    o.line("\n");
+  d.id.assign(2 * (size_t)np, 0);
+  d.d0.assign(2 * (size_t)np, 0.0);
+  d.f0.assign(2 * (size_t)np, 0.0);
+  // BOUNdary: one block per kind, so that fehost sums reactions per group
+  fehost::BoundaryGroup held_body, held_free;
+  held_body.notes = {"driven / held particles"};
+  held_free.notes = {"particles without an element: held at rest"};
+  for (int n = 0; n < np; ++n) {
+    const unsigned f = bc.fix[n];
+    if (!f) continue;
+    fehost::BoundaryGroup& g = m.meshed[n] ? held_body : held_free;
+    g.nodes.push_back(n);
+    g.dofs.push_back(f & 1 ? 1 : 0);
+    g.dofs.push_back(f & 2 ? 1 : 0);
+    d.id[2 * n] = f & 1 ? 1 : 0;
+    d.id[2 * n + 1] = f & 2 ? 1 : 0;
+    d.d0[2 * n] = bc.u[n].x();
+    d.d0[2 * n + 1] = bc.u[n].y();
   }
-  o.line("\nELEMents\n");
-  for (long e = 0; e < nt; ++e) {
-    const auto& t = m.tri[e];
-    o.line("  "), o.i(e + 1), o.line(", 0, 1, "), o.i(t[0] + 1), o.line(", "), o.i(t[1] + 1), o.line(", ");
-    o.i(t[2] + 1), o.line("\n");
-  }
-  if (contact)
-    for (long k = 0; k < nc; ++k) {
-      o.line("  "), o.i(nt + k + 1), o.line(", 0, 2, "), o.i(spec.contact[k] + 1), o.line(", 0, 0\n");
-    }
-  // BOUNdary / DISPlacement: one block per kind, so fehost sums reactions per group
-  auto block = [&](const char* comment, auto pick) {
-    bool any = false;
-    for (long n = 0; n < numnp && !any; ++n) any = pick(n);
-    if (!any) return;
-    o.line("\n! ");
-    o.line(comment);
-    o.line("\nBOUNdary\n");
-    for (long n = 0; n < numnp; ++n)
-      if (pick(n)) {
-        o.line("  "), o.i(n + 1), o.line(", 0, "), o.i(bc.fix[n] & 1 ? 1 : 0), o.line(", ");
-        o.i(bc.fix[n] & 2 ? 1 : 0), o.line("\n");
-      }
-  };
-  std::vector<char> unm(numnp, 0);
-  for (int i : m.unmeshed) unm[i] = 1;
-  block("driven / held particles", [&](long n) { return bc.fix[n] && !unm[n]; });
-  block("particles without an element: held at rest", [&](long n) { return bc.fix[n] && unm[n]; });
-  bool anyd = false;
-  for (long n = 0; n < numnp; ++n) anyd = anyd || (bc.fix[n] && (bc.u[n].x() != 0 || bc.u[n].y() != 0));
-  if (anyd) {
-    o.line("\nDISPlacement\n");
-    for (long n = 0; n < numnp; ++n)
-      if (bc.fix[n] && (bc.u[n].x() != 0 || bc.u[n].y() != 0)) {
-        o.line("  "), o.i(n + 1), o.line(", 0");
-        o.g(bc.u[n].x()), o.g(bc.u[n].y());
-        o.line("\n");
-      }
-  }
+  if (!held_body.nodes.empty()) d.groups.push_back(std::move(held_body));
+  if (!held_free.nodes.empty()) d.groups.push_back(std::move(held_free));
   // nodal history F(5) Fp(5) psi at the step start (elmt/pfem_elmt.h)
-  o.line("\nNHIStory\n");
-  for (long n = 0; n < numnp; ++n) {
-    o.line("  "), o.i(n + 1);
-    const double* r = p.h(n);
-    for (int k = 0; k < PFEM_NHIST; ++k) o.g(r[k]);
-    o.line("\n");
-  }
-  o.line("\nEND\n\n");
-  // The drive increment is applied as prop(t) = t over `substeps` TIME steps, t = 0..1.
-  char b[512];
+  d.nhist_n = PFEM_NHIST;
+  d.nhist.assign(p.hist.begin(), p.hist.begin() + (size_t)PFEM_NHIST * np);
+  // BATCh: PROP,,1 / [LINE,,0.8] / [TOL,,tol] / DT,,1/substeps / LOOP,,substeps
+  // { TIME / LOOP,,newton_iterations { TANG,,1 } } / STRE,NODE / REAC.
   // LINE: FEAP's energy line search; the step starts out of balance after
   // remeshing and the projection of the history, and full Newton steps can
   // invert elements before the iteration settles.
-  std::snprintf(b, sizeof b,
-                "BATCh\n  PROP,,1\n%s  DT,,%.17g\n  LOOP,,%d\n    TIME\n    LOOP,,%d\n"
-                "      TANG,,1\n    NEXT\n  NEXT\n  STRE,NODE\n  REAC\nEND\n"
-                "  1, 1, 0, 1e20, 0, 1, 0, 0, 0\n! PROP 1: prop(t) = t (type 1, k, tmin, tmax, a1..a5)\n\nSTOP\n",
-                c.drive.line_search ? "  LINE,,0.8\n" : "", 1.0 / c.drive.substeps, c.drive.substeps,
-                c.drive.newton_iterations);
-  o.line(b);
-  return o.s;
+  std::vector<fehost::Command> b;
+  b.push_back(cmd("prop", "", 1, 1));
+  if (c.drive.line_search) b.push_back(cmd("line", "", 1, 0.8));
+  if (c.drive.tolerance > 0) b.push_back(cmd("tol", "", 1, c.drive.tolerance));
+  b.push_back(cmd("dt", "", 1, 1.0 / c.drive.substeps));
+  fehost::Command newton = cmd("loop", "", 1, c.drive.newton_iterations);
+  newton.body.push_back(cmd("tang", "", 1, 1));
+  fehost::Command incr = cmd("loop", "", 1, c.drive.substeps);
+  incr.body.push_back(cmd("time"));
+  incr.body.push_back(std::move(newton));
+  b.push_back(std::move(incr));
+  b.push_back(cmd("stre", "node"));
+  b.push_back(cmd("reac"));
+  d.batches.push_back(std::move(b));
+  fehost::PropTable ramp;  // prop(t) = t: type 1, k 1, tmin 0, tmax 1e20, a = 0 1 0 0 0
+  d.props.push_back(ramp);
+  fehost::assign_deck_lines(d);
+  return d;
 }
 
-fehost::RunResult solve_deck(const std::string& text, const std::string& name) {
+std::string write_deck(const Case& c, const Particles& p, const Mesh& m, const Bc& bc, const DeckSpec& spec) {
+  return fehost::format_deck(build_deck(c, p, m, bc, spec, "step.inp"));
+}
+
+fehost::RunResult solve_deck(const fehost::Deck& d) {
   fehost::RunOptions opt;
   opt.write_outputs = false;
   opt.quiet = true;
   fehost::RunResult r;
   try {
-    fehost::Deck d = fehost::parse_deck_string(text, name);
     r = fehost::solve(d, opt);
   } catch (const std::exception& e) {
     r.ok = false;

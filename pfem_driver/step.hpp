@@ -3,8 +3,10 @@
 //   build_mesh   alpha shape on the current particles, mesh of the particles
 //                inside the alpha boundary (no new points)
 //   make_bc      the step's prescribed displacements
-//   write_deck   the step's FEAP deck (pfem_driver/README.md, "Step decks")
-//   solve_deck   fehost::parse_deck_string + fehost::solve, in-process
+//   build_deck   the step's FEAP deck as a fehost::Deck, in memory
+//                (pfem_driver/README.md, "Step decks"); its text
+//                (fehost::format_deck) only for the decks that are kept
+//   solve_deck   fehost::solve, in-process
 //   update       x += u, nodal history from the isw = 8 projection (eqs. 16, 26-30)
 #pragma once
 #include <Eigen/Core>
@@ -63,11 +65,19 @@ struct DeckSpec {
   std::vector<int> contact;                   // candidate particles (one USER 2 element each)
 };
 
-// The FEAP deck of one PFEM step (deck node n = particle n-1).
+// The FEAP deck of one PFEM step, in memory (deck node n = particle n-1), with
+// its comments (drive, counts, H, alpha) as notes and the line numbers its
+// text fehost::format_deck(d) has (fehost::assign_deck_lines), so that a
+// message of fehost::solve "NAME:LINE: ..." points at the line of the written
+// deck.  name: the deck's name in those messages.
+fehost::Deck build_deck(const Case& c, const Particles& p, const Mesh& m, const Bc& bc, const DeckSpec& spec,
+                        const std::string& name);
+
+// The deck's text: fehost::format_deck(build_deck(...)).
 std::string write_deck(const Case& c, const Particles& p, const Mesh& m, const Bc& bc, const DeckSpec& spec);
 
-// Parse and solve in-process.  Never throws for a solver failure (ok = false).
-fehost::RunResult solve_deck(const std::string& deck_text, const std::string& name);
+// Solve in-process.  Never throws for a solver failure or a rejected deck (ok = false).
+fehost::RunResult solve_deck(const fehost::Deck& d);
 
 // Particle update after a converged solve: x += u for every particle (held
 // ones have u = 0); nodal history and output fields from the projection for

@@ -1,7 +1,9 @@
 // The step deck: fehost reads back exactly the particles, mesh, BCs, tool and history.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "fehost/deck.hpp"
 #include "fehost/fehost.hpp"
@@ -118,4 +120,110 @@ TEST(DriverDeck, UnsupportedPiecesAreHeld) {
   EXPECT_TRUE(m.meshed[corner]);
   EXPECT_EQ(bc.fix[corner], 1);  // the body's particle keeps its own BC (left column: u_x only)
   EXPECT_EQ(m.unmeshed.size(), 5u);
+}
+
+namespace {
+
+// A real step deck: a small cut after one solved, remeshed PFEM step (plastic
+// history, contact candidates, driven and held particles).
+struct RealStep {
+  Case c;
+  Particles p;
+  Mesh m;
+  pfem_contact_params tool{};
+  DeckSpec spec;
+  Bc bc;
+};
+
+RealStep real_step() {
+  RealStep s;
+  s.c = parse_case_string(
+      "[case]\nproblem = cutting\ntitle = round trip\n[material]\nE = 210000\nnu = 0.3\nsy = 235\nk = 2100\nm = 1\n"
+      "[pfem]\nalpha = 0.8\n[geometry]\nh = 0.2\nlength = 3\nheight = 1.2\n[tool]\ndepth_of_cut = 0.5\n"
+      "rake_angle = 10\nclearance_angle = 7\nedge_radius = 0.02\ngap = 0\n[drive]\ntotal = 1\nsteps = 10\n"
+      "substeps = 2\n",
+      "c.case");
+  s.p = make_particles(s.c);
+  s.tool = contact_params(s.c, s.p);
+  for (int step = 1; step <= 2; ++step) {
+    s.m = build_mesh(s.p, s.c.alpha);
+    s.spec = DeckSpec();
+    s.spec.step = step;
+    s.spec.u0 = 0.1 * (step - 1);
+    s.spec.du = 0.1;
+    s.spec.tool = &s.tool;
+    s.spec.contact = contact_candidates(s.c, s.p, s.m, s.tool, s.spec.du);
+    s.bc = make_bc(s.c, s.p, s.m, s.spec.du, 0, 0.1, {});
+    if (step == 2) break;
+    fehost::RunResult r = solve_deck(build_deck(s.c, s.p, s.m, s.bc, s.spec, "step_0001.inp"));
+    EXPECT_TRUE(r.ok) << r.message;
+    update_particles(s.p, s.m, r);
+  }
+  return s;
+}
+
+}  // namespace
+
+// The deck built in memory and the text it is written as are the same deck:
+// parse_deck_string(format_deck(D)) equals D field by field, line numbers
+// included, and the text keeps the comments (drive, counts, H, alpha).
+TEST(DriverDeck, InMemoryDeckEqualsItsParsedText) {
+  RealStep s = real_step();
+  ASSERT_FALSE(s.spec.contact.empty());
+  const fehost::Deck d = build_deck(s.c, s.p, s.m, s.bc, s.spec, "step_0002.inp");
+  const std::string text = fehost::format_deck(d);
+  const fehost::Deck q = fehost::parse_deck_string(text, "step_0002.inp");
+  EXPECT_EQ(fehost::deck_difference(d, q, true), "");
+  EXPECT_EQ(fehost::format_deck(q), text);
+  // the history is plastic and the deck carries it exactly
+  double psi = 0;
+  for (size_t i = 0; i < s.p.size(); ++i) psi = std::max(psi, s.p.h(i)[10]);
+  EXPECT_GT(psi, 0.0);
+  EXPECT_EQ(d.groups.size(), s.m.unmeshed.empty() ? 1u : 2u);
+  EXPECT_EQ(d.groups[0].notes, (std::vector<std::string>{"driven / held particles"}));
+  for (const char* c : {"! drive before this step u = 0.1, increment du = 0.1; H = ",
+                        "contact candidates\n", "prop(t) = t (PROP 1) over 2 TIME step(s)",
+                        "  ! tip_x tip_y rake clearance edge_radius face_length penalty\n"})
+    EXPECT_NE(text.find(c), std::string::npos) << c;
+  // the text write_deck gives is that text
+  EXPECT_EQ(write_deck(s.c, s.p, s.m, s.bc, s.spec), text);
+}
+
+// Solving the deck in memory and solving its parsed text give the same
+// displacements, reactions and projections, bit for bit.
+TEST(DriverDeck, SolvingInMemoryEqualsSolvingTheText) {
+  RealStep s = real_step();
+  const fehost::Deck d = build_deck(s.c, s.p, s.m, s.bc, s.spec, "step_0002.inp");
+  const fehost::RunResult a = solve_deck(d);
+  const fehost::RunResult b = solve_deck(fehost::parse_deck_string(fehost::format_deck(d), "step_0002.inp"));
+  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_TRUE(b.ok) << b.message;
+  ASSERT_EQ(a.u.size(), b.u.size());
+  ASSERT_EQ(a.nodal.size(), b.nodal.size());
+  EXPECT_EQ(std::memcmp(a.u.data(), b.u.data(), sizeof(double) * a.u.size()), 0);
+  EXPECT_EQ(std::memcmp(a.reaction.data(), b.reaction.data(), sizeof(double) * a.reaction.size()), 0);
+  EXPECT_EQ(std::memcmp(a.nodal.data(), b.nodal.data(), sizeof(double) * a.nodal.size()), 0);
+  EXPECT_EQ(a.newton_iterations, b.newton_iterations);
+  EXPECT_GT(a.u.cwiseAbs().maxCoeff(), 0.05);
+}
+
+// A message of fehost about an in-memory step deck names the line of its text
+// (the kept or failed-step deck): here an element inverted by hand.
+TEST(DriverDeck, MessagesNameTheLineOfTheWrittenDeck) {
+  RealStep s = real_step();
+  std::swap(s.m.tri[7][1], s.m.tri[7][2]);
+  const fehost::Deck d = build_deck(s.c, s.p, s.m, s.bc, s.spec, "step_0002.inp (in memory)");
+  const fehost::RunResult r = solve_deck(d);
+  ASSERT_FALSE(r.ok);
+  const std::string head = "step_0002.inp (in memory):";
+  ASSERT_EQ(r.message.compare(0, head.size(), head), 0) << r.message;
+  const int line = std::atoi(r.message.c_str() + head.size());
+  const std::string text = fehost::format_deck(d);
+  size_t b = 0;
+  for (int l = 1; l < line; ++l) b = text.find('\n', b) + 1;
+  EXPECT_EQ(text.substr(b, text.find('\n', b) - b),
+            "  8, 0, 1, " + std::to_string(s.m.tri[7][0] + 1) + ", " + std::to_string(s.m.tri[7][1] + 1) + ", " +
+                std::to_string(s.m.tri[7][2] + 1))
+      << r.message;
+  EXPECT_NE(r.message.find("element 8"), std::string::npos) << r.message;
 }

@@ -157,7 +157,7 @@ TEST(PfemRun, WrittenDeckReproducesTheStep) {
   Case c = parse_case_string(small_cut(4, 0.04, 1), "cut.case");
   std::map<int, Eigen::MatrixXd> u_in;
   RunHooks hooks;
-  hooks.on_solved = [&](int step, const std::string&, const fehost::RunResult& r) {
+  hooks.on_solved = [&](int step, const fehost::Deck&, const fehost::RunResult& r) {
     if (r.ok) u_in[step] = r.u;
   };
   std::string dir = tmpdir("deck");
