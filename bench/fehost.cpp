@@ -20,7 +20,12 @@
 //
 // Usage: bench_fehost [--sizes 10k,100k,200k,1M] [--no-ccx] [--no-scaling]
 //                     [--ccx-n N] [--ccx-steps S] [--line-search T|F]
+//        bench_fehost --deck FILE [--repeat N] [--log] [--cholmod-team] [--no-ls-tangent]
 //   --line-search T adds FEAP's LINE,,0.8 to the part-B decks (default F).
+//   --deck: solves a deck (e.g. a PFEM step's, pfem run with decks_every = 1)
+//   N times and prints the timing breakdown of each run (wall and CPU);
+//   --log prints the Newton log, the others switch RunOptions
+//   (cholmod_serial = 0, line_search_tangent = false) for comparison.
 // Each scaling size runs in a forked child so that its peak RSS is its own.
 // Exit status 1 when a fehost run fails; a missing ccx only skips part B.
 #include "fehost/deck.hpp"
@@ -528,7 +533,43 @@ constexpr bool LINE_DEFAULT = false;
 
 }  // namespace
 
+// --deck FILE: the breakdown of RunResult::timing, N runs
+int run_deck(const std::string& path, int repeat, const fehost::RunOptions& base) {
+  const fehost::Deck d = fehost::parse_deck_file(path);
+  std::printf("deck %s (load average %s)\n", path.c_str(), load_average().c_str());
+  std::printf("  run  its facts assem | wall: setup  assem factor  solve output  total | cpu: assem factor  solve  "
+              "total\n");
+  int rc = 0;
+  for (int k = 0; k < repeat; ++k) {
+    fehost::RunOptions opt = base;
+    opt.write_outputs = false;
+    const fehost::RunResult r = fehost::solve(d, opt);
+    int its = 0;
+    for (int n : r.newton_iterations) its += n;
+    const fehost::Timing& t = r.timing;
+    std::printf("  %3d %4d %5ld %5ld | %11.3f %6.3f %6.3f %6.3f %6.3f %6.3f | %10.3f %6.3f %6.3f %6.3f%s\n", k + 1,
+                its, t.factorizations, t.assemblies, t.setup, t.assemble, t.factor, t.solve, t.output, t.total,
+                t.cpu_assemble, t.cpu_factor, t.cpu_solve, t.cpu_total, r.ok ? "" : "  FAILED");
+    if (!r.ok) rc = 1;
+  }
+  return rc;
+}
+
 int main(int argc, char** argv) {
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::string(argv[i]) == "--deck") {
+      int repeat = 3;
+      fehost::RunOptions opt;
+      opt.quiet = true;
+      for (int j = 1; j < argc; ++j) {
+        const std::string a = argv[j];
+        if (a == "--repeat" && j + 1 < argc) repeat = std::atoi(argv[j + 1]);
+        if (a == "--log") opt.quiet = false;
+        if (a == "--cholmod-team") opt.cholmod_serial = 0;
+        if (a == "--no-ls-tangent") opt.line_search_tangent = false;
+      }
+      return run_deck(argv[i + 1], repeat, opt);
+    }
   std::vector<int> sizes = {10000, 100000, 200000, 1000000};
   bool do_ccx = true, do_scaling = true, failed = false;
   int ccx_n = 100, ccx_steps = 20;
@@ -545,8 +586,9 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr, "usage: %s [--sizes 10k,100k,200k,1M] [--no-ccx] [--no-scaling] "
                            "[--ccx-n N] [--ccx-steps S] [--line-search T|F]\n"
+                           "       %s --deck FILE [--repeat N] [--log] [--cholmod-team] [--no-ls-tangent]\n"
                            "  --line-search T|F: FEAP's LINE,,0.8 in the CalculiX-comparison decks (default %s)\n",
-                   argv[0], LINE_DEFAULT ? "T" : "F");
+                   argv[0], argv[0], LINE_DEFAULT ? "T" : "F");
       return 2;
     }
   }

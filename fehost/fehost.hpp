@@ -35,6 +35,13 @@ struct RunOptions {
   int max_cutbacks = 8;         // halvings of a load step before giving up
   bool line_search = false;     // energy line search (also switched on by LINE in the deck)
   double line_search_tol = 0.8; // FEAP's default LINE tolerance
+  // CHOLMOD's OpenMP regions: 1 serial, 0 CHOLMOD's own team (4 threads in
+  // Debian's build), -1 serial when the machine has fewer processors than that team
+  int cholmod_serial = -1;
+  // the line search's s = 1 pass forms the tangent too (isw 3); when s = 1 is
+  // accepted the next TANG uses it instead of a pass of its own (the same
+  // iterates; false: the residual-only pass, for comparison)
+  bool line_search_tangent = true;
 };
 
 // Wall-clock seconds and counts, summed over the run (for benchmarks).

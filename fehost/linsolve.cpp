@@ -4,10 +4,58 @@
 #include <cholmod.h>
 #include <umfpack.h>
 
+#include <dlfcn.h>
+
 #include <cmath>
 #include <cstring>
 
 namespace fehost {
+
+namespace {
+
+// Debian's CHOLMOD runs small OpenMP regions (per-supernode scatter loops) with
+// a team of CHOLMOD_OMP_NUM_THREADS (4) whatever the machine: on 2 cores that
+// oversubscribes (futex storms, 1.3x the CPU of a serial run), a team of 2 on
+// a busy 2-core machine spins (10x).  OmpSerial makes the regions of the
+// calling thread serial (max-active-levels 0) for the duration of a CHOLMOD
+// call.  The libgomp entry points are looked up at run time: a CHOLMOD built
+// without OpenMP needs nothing, and fehost needs no -fopenmp.
+using get_levels_fn = int (*)();
+using set_levels_fn = void (*)(int);
+using num_procs_fn = int (*)();
+struct Omp {
+  get_levels_fn get = nullptr;
+  set_levels_fn set = nullptr;
+  int procs = 0;
+  Omp() {
+    get = reinterpret_cast<get_levels_fn>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+    set = reinterpret_cast<set_levels_fn>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+    auto np = reinterpret_cast<num_procs_fn>(dlsym(RTLD_DEFAULT, "omp_get_num_procs"));
+    procs = np ? np() : 0;
+    if (!get || !set) get = nullptr, set = nullptr;
+  }
+};
+const Omp& omp() {
+  static const Omp o;
+  return o;
+}
+struct OmpSerial {
+  int saved = -1;
+  explicit OmpSerial(bool on) {
+    if (!on || !omp().set) return;
+    saved = omp().get();
+    omp().set(0);
+  }
+  ~OmpSerial() {
+    if (saved >= 0) omp().set(saved);
+  }
+};
+
+}  // namespace
+
+bool LinearSolver::default_serial_cholmod() {
+  return omp().procs < CHOLMOD_OMP_NUM_THREADS;
+}
 
 struct LinearSolver::Impl {
   int n = 0;
@@ -52,6 +100,7 @@ void LinearSolver::set_pattern(int n, const int* Ap, const int* Ai) {
   m_->Ap = Ap;
   m_->Ai = Ai;
   m_->chol_ok = true;
+  m_->use_chol = false;
   std::memset(&m_->A, 0, sizeof m_->A);
   m_->A.nrow = m_->A.ncol = n;
   m_->A.nzmax = n > 0 ? Ap[n] : 0;
@@ -90,6 +139,7 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
       s.cc.nrelax[0] = 16;
       s.cc.nrelax[1] = 64;
       s.cc.nrelax[2] = 192;
+      OmpSerial serial(serial_);
       s.L = cholmod_analyze(&s.A, &s.cc);
       lnz_ = s.cc.lnz;
       flops_ = s.cc.fl;
@@ -98,7 +148,10 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
         return false;
       }
     }
-    cholmod_factorize(&s.A, s.L, &s.cc);
+    {
+      OmpSerial serial(serial_);
+      cholmod_factorize(&s.A, s.L, &s.cc);
+    }
     if (s.cc.status == CHOLMOD_OK) {
       s.use_chol = s.ever_chol = true;
       return true;
@@ -144,6 +197,7 @@ bool LinearSolver::solve(const double* b, double* x) {
     B.x = const_cast<double*>(b);
     B.xtype = CHOLMOD_REAL;
     B.dtype = CHOLMOD_DOUBLE;
+    OmpSerial serial(serial_);
     cholmod_dense* X = cholmod_solve(CHOLMOD_A, s.L, &B, &s.cc);
     if (!X) {
       why_ = "CHOLMOD solve failed";
@@ -162,3 +216,4 @@ bool LinearSolver::solve(const double* b, double* x) {
 }
 
 }  // namespace fehost
+

@@ -25,6 +25,11 @@ class LinearSolver {
   // x = K^-1 b after a successful factor.
   bool solve(const double* b, double* x);
 
+  // CHOLMOD's OpenMP regions serial (true) or with CHOLMOD's own team.
+  // Default: serial when the machine has fewer processors than that team.
+  void set_serial_cholmod(bool on) { serial_ = on; }
+  static bool default_serial_cholmod();
+
   const std::string& why() const { return why_; }
   // "cholmod", "umfpack" or "cholmod+umfpack": what factor() used so far.
   std::string used() const;
@@ -37,6 +42,7 @@ class LinearSolver {
   Impl* m_;
   std::string why_;
   double lnz_ = 0, flops_ = 0;
+  bool serial_ = default_serial_cholmod();
 };
 
 }  // namespace fehost

@@ -91,6 +91,7 @@ class Host {
       setup_materials();
       setup_history();
       setup_dofs();
+      if (opt_.cholmod_serial >= 0) lin_.set_serial_cholmod(opt_.cholmod_serial > 0);
       setup_pattern();
       check_elements();
     }
@@ -106,7 +107,7 @@ class Host {
       // back to the last converged state
       u_ = un_;
       restore_nh3();
-      evaluated_ = proj_current_ = reac_current_ = false;
+      evaluated_ = proj_current_ = reac_current_ = tangent_ready_ = false;
       set_time(tn_, dt_);
     }
     finish();
@@ -377,6 +378,7 @@ class Host {
     }
     continue_step_ = false;
     augmentations_ = 0;
+    tangent_ready_ = false;
   }
 
   void check_elements() {
@@ -477,7 +479,7 @@ class Host {
     tdata_.ttim = t;
     tdata_.dt = dt;
     for (size_t g = 0; g < target_.size(); ++g) target_[g] = prop_ * dk_.d0[g];
-    proj_current_ = reac_current_ = false;
+    proj_current_ = reac_current_ = tangent_ready_ = false;
   }
 
   // ------------------------------------------------------------ assembly
@@ -487,6 +489,7 @@ class Host {
   int assemble(int isw, bool bc_correction) {
     Timer t(res_.timing.assemble, &res_.timing.cpu_assemble);
     ++res_.timing.assemblies;
+    tangent_ready_ = false;
     const bool tang = isw == 3;
     if (tang) std::fill(Ax_.begin(), Ax_.end(), 0.0);
     std::fill(R_.begin(), R_.end(), 0.0);
@@ -573,6 +576,9 @@ class Host {
     return 0;
   }
   bool evaluated_ = false;  // the last element pass was at the current u
+  // Ax_, R_ and Rall_ are an isw 3 pass at the current u (the line search's
+  // accepted s = 1): the next TANG of this Newton loop uses them
+  bool tangent_ready_ = false;
   int fail_el_ = 0, fail_code_ = 0;
 
   std::string element_failure() const {
@@ -596,7 +602,9 @@ class Host {
   bool tang(bool solve, std::string& why) {
     ++iter_;
     const bool first = iter_ == 1;
-    int ierr = assemble(3, true);
+    // after an accepted full line-search step the pass at this u is done
+    int ierr = !first && tangent_ready_ ? 0 : assemble(3, true);
+    tangent_ready_ = false;
     // an element failed at the new iterate: back-track the last update
     // (s = 1/2, 1/4, ...) before giving the step up
     for (double sb = 0.5; ierr && ierr != 3 && !first && has_prev_ && sb > 0.05; sb *= 0.5) {
@@ -619,24 +627,7 @@ class Host {
       return false;
     }
     if (!solve) return true;
-    bool okf;
-    {
-      Timer t(res_.timing.factor, &res_.timing.cpu_factor);
-      ++res_.timing.factorizations;
-      okf = lin_.factor(Ax_.data(), sym_);
-    }
-    if (!okf) {
-      why = lin_.why();
-      return false;
-    }
-    {
-      Timer t(res_.timing.solve, &res_.timing.cpu_solve);
-      ++res_.timing.solves;
-      if (!lin_.solve(R_.data(), sol_.data())) {
-        why = lin_.why();
-        return false;
-      }
-    }
+    if (!linear_solve(why)) return false;
     double energy = 0;
     for (int k = 0; k < neq_; ++k) energy += sol_[k] * R_[k];
     energy = std::fabs(energy);
@@ -675,6 +666,27 @@ class Host {
     return true;
   }
 
+  // sol = K^-1 R: factorise and solve
+  bool linear_solve(std::string& why) {
+    bool okf;
+    {
+      Timer t(res_.timing.factor, &res_.timing.cpu_factor);
+      ++res_.timing.factorizations;
+      okf = lin_.factor(Ax_.data(), sym_);
+    }
+    if (!okf) {
+      why = lin_.why();
+      return false;
+    }
+    Timer t(res_.timing.solve, &res_.timing.cpu_solve);
+    ++res_.timing.solves;
+    if (!lin_.solve(R_.data(), sol_.data())) {
+      why = lin_.why();
+      return false;
+    }
+    return true;
+  }
+
   void apply_update(const std::vector<double>& u0, double s) { apply_update(u0, s, sol_); }
   void apply_update(const std::vector<double>& u0, double s, const std::vector<double>& du) {
     for (size_t g = 0; g < u_.size(); ++g) {
@@ -685,16 +697,25 @@ class Host {
         u_[g] = s == 1.0 ? target_[g] : u0[g] + s * (target_[g] - u0[g]);
       du_iter_[g] = u_[g] - u0[g];
     }
-    proj_current_ = reac_current_ = evaluated_ = false;
+    proj_current_ = reac_current_ = evaluated_ = tangent_ready_ = false;
   }
 
   // FEAP-style energy line search: g(s) = du . R(u0 + s du), g(0) = energy;
   // accept s when |g(s)| <= tol |g(0)|; regula falsi on [0, 1].  An element
   // failure at s halves it.
+  // The s = 1 pass is an isw 3 pass (RunOptions::line_search_tangent): when
+  // s = 1 is accepted the next TANG uses its tangent; R is the same.  After
+  // the search the state at the accepted s keeps its pass (evaluated_).
   bool line_search(const std::vector<double>& u0, double g0, double& s) {
+    double s_eval = -1;  // the last successful pass was at u0 + s_eval du
+    bool tang_eval = false;
     auto g_at = [&](double st, bool& ok) {
       apply_update(u0, st);
-      ok = assemble(6, false) == 0;
+      const bool with_k = st == 1.0 && opt_.line_search_tangent;
+      // u is at the prescribed targets (s = 1): the bc correction is zero
+      ok = assemble(with_k ? 3 : 6, with_k) == 0;
+      s_eval = ok ? st : -1;
+      tang_eval = with_k;
       if (!ok) return 0.0;
       double g = 0;
       for (int k = 0; k < neq_; ++k) g += sol_[k] * R_[k];
@@ -712,7 +733,7 @@ class Host {
     if (!ok) return false;
     s = sb;
     if (std::fabs(gb) <= ls_tol_ * g0 || gb > 0) {
-      apply_update(u0, s);
+      finish_line_search(u0, s, s_eval, tang_eval);
       return true;
     }
     for (int it = 0; it < 8; ++it) {
@@ -733,8 +754,15 @@ class Host {
         gb = gs;
       }
     }
-    apply_update(u0, s);
+    finish_line_search(u0, s, s_eval, tang_eval);
     return true;
+  }
+  void finish_line_search(const std::vector<double>& u0, double s, double s_eval, bool tang_eval) {
+    apply_update(u0, s);
+    if (s != s_eval) return;
+    // the same u as the last pass, bit for bit: its R, Rall (and K) stand
+    evaluated_ = reac_current_ = true;
+    tangent_ready_ = tang_eval;
   }
 
   // ------------------------------------------------------------ history
@@ -756,6 +784,7 @@ class Host {
     pfemer_.ierr = 0;
     un_ = u_;
     save_nh3();
+    tangent_ready_ = false;  // nh1 changed
     continue_step_ = false;
     augmentations_ = 0;
     tn_ = ttim_;
@@ -807,6 +836,7 @@ class Host {
     iter_ = 0;
     has_prev_ = false;
     converged_ = false;
+    tangent_ready_ = false;
     keep_ref_ = cont && e0_ > 0;
     if (!keep_ref_) rnorm0_ = e0_ = 0;
     unaccepted_ = true;
@@ -870,7 +900,7 @@ class Host {
     if (cont && !res_.newton_iterations.empty()) res_.newton_iterations.pop_back();
     u_ = un_;
     restore_nh3();
-    evaluated_ = false;
+    evaluated_ = tangent_ready_ = false;
     std::fill(du_iter_.begin(), du_iter_.end(), 0.0);
     while (t < t1 - eps) {
       if (cut) {
@@ -901,7 +931,7 @@ class Host {
         last_why = why;
         u_ = un_;
         restore_nh3();
-        evaluated_ = false;
+        evaluated_ = tangent_ready_ = false;
         std::fill(du_iter_.begin(), du_iter_.end(), 0.0);
         cut = true;
         streak = 0;
@@ -1014,7 +1044,7 @@ class Host {
     // to that state
     continue_step_ = unaccepted_;
     if (!unaccepted_) save_nh3();
-    evaluated_ = proj_current_ = reac_current_ = false;
+    evaluated_ = proj_current_ = reac_current_ = tangent_ready_ = false;
     if (!opt_.quiet) {
       std::printf("   AUGM %3d  |change of hr(nh3)| = %15.8E  |hr(nh3)| = %15.8E\n", augmentations_,
                   std::sqrt(dsum), std::sqrt(hsum));

@@ -432,6 +432,87 @@ TEST(FehostNewton, LineSearchKeepsTheSolution) {
   EXPECT_NE(log.find("  step "), std::string::npos) << "no searched step on a deck that stalls without it\n" << log;
 }
 
+// The line search's s = 1 pass forms the tangent (isw 3) and the next TANG
+// uses it when s = 1 is accepted: the same log, bit for bit the same state,
+// fewer element passes; Newton stays quadratic.
+TEST(FehostNewton, LineSearchTangentPassGivesIdenticalIterates) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(8, 4, 4.0, 2.0, 0.3);
+  DeckSpec s;
+  tension_bcs(b, 0.12, s, true);
+  s.batch = "  LINE,,0.5\n" + time_loop(2, 0.5, 30) + "  REAC\n  STRE,NODE\n";
+  s.after = kRamp;
+  const fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "lsk.inp");
+  fehost::RunResult r[2];
+  std::string log[2];
+  for (int k = 0; k < 2; ++k) {
+    fehost::RunOptions o = quiet_opts(false);
+    o.quiet = false;
+    o.line_search_tangent = k == 1;
+    testing::internal::CaptureStdout();
+    r[k] = fehost::solve(d, o);
+    log[k] = testing::internal::GetCapturedStdout();
+    ASSERT_TRUE(r[k].ok) << r[k].message << "\n" << log[k];
+  }
+  EXPECT_EQ(log[1], log[0]);
+  EXPECT_NE(log[1].find("  step "), std::string::npos) << "no searched step\n" << log[1];
+  EXPECT_EQ(r[1].newton_iterations, r[0].newton_iterations);
+  EXPECT_TRUE(r[1].u == r[0].u);
+  EXPECT_TRUE(r[1].reaction == r[0].reaction);
+  EXPECT_TRUE(r[1].nodal == r[0].nodal);
+  ASSERT_EQ(r[1].steps.size(), r[0].steps.size());
+  for (size_t k = 0; k < r[0].steps.size(); ++k)
+    EXPECT_TRUE(r[1].steps[k].group_reaction == r[0].steps[k].group_reaction) << "step " << k;
+  // one pass saved per accepted full step (and at the converged state)
+  int full_steps = 0;
+  std::istringstream in(log[1]);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.find("TANG it") != std::string::npos && line.find("  step ") == std::string::npos) ++full_steps;
+  EXPECT_GT(full_steps, 2);
+  EXPECT_LE(r[1].timing.assemblies, r[0].timing.assemblies - full_steps + 2);
+  EXPECT_EQ(r[1].timing.factorizations, r[0].timing.factorizations);
+  // the order at the last iterations of each step: still Newton's
+  std::vector<std::vector<double>> steps;
+  std::istringstream in2(log[1]);
+  const std::regex re(R"(Residual norm =\s*(\S+)\s+(\S+))");
+  while (std::getline(in2, line)) {
+    if (line.find("TIME t =") != std::string::npos) steps.emplace_back();
+    std::smatch m;
+    if (std::regex_search(line, m, re) && !steps.empty()) steps.back().push_back(std::stod(m[2]));
+  }
+  ASSERT_EQ(steps.size(), 2u) << log[1];
+  for (const auto& st : steps) {
+    size_t n = st.size();
+    while (n > 3 && st[n - 1] < 1e-15) --n;
+    ASSERT_GE(n, 3u) << log[1];
+    const double p = std::log(st[n - 1] / st[n - 2]) / std::log(st[n - 2] / st[n - 3]);
+    EXPECT_GT(p, 1.7) << log[1];
+  }
+}
+
+// CHOLMOD's OpenMP regions serial or with its own team: the same solution
+// (the regions only copy and scatter).
+TEST(FehostSolver, CholmodSerialAndTeamAgree) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(40, 20, 4.0, 2.0, 0.3);
+  DeckSpec s;
+  tension_bcs(b, 0.02, s, true);
+  s.batch = time_loop(1, 1.0, 25);
+  s.after = kRamp;
+  const fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "omp.inp");
+  fehost::RunOptions o = quiet_opts(false);
+  o.cholmod_serial = 1;
+  const fehost::RunResult a = fehost::solve(d, o);
+  o.cholmod_serial = 0;
+  const fehost::RunResult c = fehost::solve(d, o);
+  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_TRUE(c.ok) << c.message;
+  EXPECT_EQ(a.linear_solver, "cholmod");
+  EXPECT_EQ(a.newton_iterations, c.newton_iterations);
+  EXPECT_LE((a.u - c.u).cwiseAbs().maxCoeff(), 1e-12 * a.u.cwiseAbs().maxCoeff());
+}
+
 // ---------------------------------------------------------------- history
 
 // nh2 is written from nh1 at every call and copied to nh1 only on TIME (FEAP's
