@@ -101,6 +101,16 @@ std::map<std::string, Key> key_table() {
   G("grip_length", &Case::Geometry::grip_length, true);
   G("transition", &Case::Geometry::transition, false);
   G("gauge_length", &Case::Geometry::gauge_length, true);
+  t["geometry.outline"] = {"fitted or lattice", [](const std::string& v, Case& c) {
+                             if (v == "fitted") c.geometry.outline = Outline::fitted;
+                             else if (v == "lattice") c.geometry.outline = Outline::lattice;
+                             else return false;
+                             return true;
+                           }};
+  t["geometry.imperfection"] = real("a relative width reduction in [0, 0.1)",
+                                    [](Case& c) -> double& { return c.geometry.imperfection; },
+                                    [](double d) { return d >= 0 && d < 0.1; });
+  G("imperfection_length", &Case::Geometry::imperfection_length, true);
   auto T = [&](const char* k, double Case::Tool::*m, const char* what, std::function<bool(double)> ok) {
     t[std::string("tool.") + k] = real(what, [m](Case& c) -> double& { return c.tool.*m; }, ok);
   };
@@ -232,7 +242,8 @@ Case parse_case_string(const std::string& text, const std::string& name) {
     need("geometry.length");
     need("geometry.height");
     for (const char* k : {"geometry.width", "geometry.grip_width", "geometry.grip_length", "geometry.transition",
-                          "geometry.gauge_length"})
+                          "geometry.gauge_length", "geometry.outline", "geometry.imperfection",
+                          "geometry.imperfection_length"})
       forbid(k, "only for problem = tensile");
     if (g.length < 2 * g.h) throw bad("geometry.length", "must be at least 2 h");
     if (g.height < 2 * g.h) throw bad("geometry.height", "must be at least 2 h");
@@ -250,6 +261,25 @@ Case parse_case_string(const std::string& text, const std::string& name) {
       throw bad("geometry.gauge_length", "must not exceed the parallel midsection length " +
                                              std::to_string(parallel));
     if (g.grip_length < g.h) throw bad("geometry.grip_length", "must be at least h");
+    if (g.outline == Outline::lattice) {
+      for (const char* k : {"geometry.imperfection", "geometry.imperfection_length"})
+        forbid(k, "needs outline = fitted (the truncated lattice has no sub-row width changes)");
+    } else {
+      if (!seen.count("geometry.imperfection_length")) c.geometry.imperfection_length = g.width;
+      if (g.imperfection_length > parallel + 1e-12 * g.length)
+        throw bad("geometry.imperfection_length", "must not exceed the parallel midsection length " +
+                                                      std::to_string(parallel));
+      // the rows fan out by S = grip half-width / mid-gauge half-width; their undeformed
+      // triangles (base h, height S h sqrt(3)/2) have circumradius h (1 + 3 S^2) / (4 sqrt(3) S),
+      // which must stay inside the alpha circle r = alpha H (H = h) with a 2 % margin
+      const double S = g.grip_width / (g.width * (1 - g.imperfection));
+      const double R = (1 + 3 * S * S) / (4 * std::sqrt(3.0) * S);
+      if (R > 0.98 * c.alpha)
+        throw bad("geometry.grip_width",
+                  "too wide for outline = fitted at alpha = " + std::to_string(c.alpha) + ": the rows fan out by " +
+                      std::to_string(S) + ", their triangles' circumradius " + std::to_string(R) +
+                      " h exceeds 0.98 alpha h (use a narrower grip, a larger alpha, or outline = lattice)");
+    }
   }
   if (c.problem == Problem::cutting) {
     for (const char* k : {"tool.depth_of_cut", "tool.rake_angle", "tool.clearance_angle"}) need(k);

@@ -15,6 +15,8 @@ struct CaseError : std::runtime_error {
 
 enum class Problem { cutting, tensile, block };
 enum class BlockDrive { affine, none };
+// tensile: how the lattice fills the dog bone (pfem_driver/README.md, "tensile")
+enum class Outline { fitted, lattice };
 
 struct Case {
   std::string file;        // where it was read from (messages only)
@@ -35,6 +37,10 @@ struct Case {
     double grip_length = 0;       // length of each grip end (held / driven)
     double transition = 0;        // length of the cosine fillet grip -> midsection
     double gauge_length = 0;      // L: the midsection gauge length for l/L
+    Outline outline = Outline::fitted;  // fitted: rows fanned so the outer rows follow the outline;
+                                        // lattice: rows truncated at the outline (staircase fillets)
+    double imperfection = 0;      // fitted: relative width reduction at mid-gauge (cosine dip), e.g. 0.005
+    double imperfection_length = 0;  // length of that dip, centred at length/2; 0 = width
   } geometry;
 
   // [tool]: rigid, fixed; the workpiece moves +x into it (cutting only).

@@ -20,6 +20,21 @@ static void add(Particles& p, double x, double y, unsigned char g, unsigned char
   p.fix_y.push_back(fy);
 }
 
+double tensile_half_width(const Case::Geometry& g, double x) {
+  const double L = g.length, gl = g.grip_length, tr = g.transition;
+  const double s = std::min(x, L - x);  // distance from the nearer end
+  if (s <= gl) return g.grip_width / 2;
+  if (s < gl + tr) {
+    // smooth (cosine) fillet: no kink where it meets the grip or the midsection
+    const double q = 0.5 * (1 - std::cos(M_PI * (s - gl) / tr));
+    return g.grip_width / 2 + (g.width - g.grip_width) / 2 * q;
+  }
+  double w = g.width / 2;
+  const double d = std::abs(x - L / 2), li = g.imperfection_length;
+  if (g.imperfection > 0 && d < li / 2) w *= 1 - g.imperfection * 0.5 * (1 + std::cos(2 * M_PI * d / li));
+  return w;
+}
+
 Particles make_particles(const Case& c) {
   Particles p;
   const auto& g = c.geometry;
@@ -38,26 +53,58 @@ Particles make_particles(const Case& c) {
         add(p, x, y, grp, fy);
       }
     }
-  } else {  // tensile dog bone, symmetric about y = 0
-    const double L = g.length, gl = g.grip_length, tr = g.transition;
-    auto half = [&](double x) {
-      double s = std::min(x, L - x);  // distance from the nearer end
-      if (s <= gl) return g.grip_width / 2;
-      if (s >= gl + tr) return g.width / 2;
-      // smooth (cosine) fillet: no kink where the taper meets the midsection
-      const double q = 0.5 * (1 - std::cos(M_PI * (s - gl) / tr));
-      return g.grip_width / 2 + (g.width - g.grip_width) / 2 * q;
-    };
+  } else if (c.geometry.outline == Outline::lattice) {  // tensile dog bone, rows truncated at the outline
+    const double L = g.length, gl = g.grip_length;
     int jmax = (int)std::floor(g.grip_width / 2 / dy + 1e-9);
     for (int j = -jmax; j <= jmax; ++j) {
       double x0 = (std::abs(j) % 2) ? h / 2 : 0, y = j * dy;
       for (int i = 0; x0 + i * h <= L + eps; ++i) {
         double x = x0 + i * h;
-        if (std::abs(y) > half(x) + eps) continue;
+        if (std::abs(y) > tensile_half_width(g, x) + eps) continue;
         unsigned char grp = kFree, fy = 0;
         if (x < gl - eps) grp = kHeld;
         else if (x > L - gl + eps) grp = kDriven, fy = 1;
         add(p, x, y, grp, fy);
+      }
+    }
+  } else {  // tensile dog bone, rows fanned to the outline (outline = fitted)
+    const double L = g.length, gl = g.grip_length;
+    const double hmin = g.width / 2 * (1 - g.imperfection);  // mid-gauge half-width
+    const int K = std::max(1, (int)std::floor(hmin / dy + 1e-9));  // rows 0 .. K above the axis
+    // Columns k = -n..n at lattice abscissa xi_k = L/2 + k h/2 hold the rows j with j + k even,
+    // |j| <= K, at y = j dy S(xi_k), S = half width / mid-gauge half width >= 1.
+    const int n = (int)std::floor(L / h + 1e-9);
+    auto S = [&](double xi) { return tensile_half_width(g, xi) / hmin; };
+    auto rows = [&](int k, std::vector<std::pair<int, double>>& r) {
+      r.clear();
+      const double s = S(L / 2 + k * h / 2);
+      for (int j = -K; j <= K; ++j)
+        if ((j + k) % 2 == 0) r.emplace_back(j, j * dy * s);
+    };
+    // Column positions from the centre outwards: the gap to the next column is h/2, or wider
+    // where the fan tilts the rows so much that a diagonal neighbour would come closer than h.
+    std::vector<double> X(2 * n + 1);
+    X[n] = L / 2;
+    std::vector<std::pair<int, double>> a, b;
+    for (int k = 0; k < n; ++k) {
+      rows(k, a);
+      rows(k + 1, b);
+      double dmin = std::numeric_limits<double>::infinity();
+      for (auto& pa : a)
+        for (auto& pb : b)
+          if (std::abs(pa.first - pb.first) == 1) dmin = std::min(dmin, std::abs(pa.second - pb.second));
+      const double gap = dmin < h ? std::max(h / 2, std::sqrt(h * h - dmin * dmin)) : h / 2;
+      X[n + k + 1] = X[n + k] + gap;
+      X[n - k - 1] = L - X[n + k + 1];
+    }
+    for (int k = -n; k <= n; ++k) {
+      const double xi = L / 2 + k * h / 2;
+      rows(k, a);
+      for (auto& r : a) {
+        unsigned char grp = kFree, fy = 0;
+        if (xi < gl - eps) grp = kHeld;
+        else if (xi > L - gl + eps) grp = kDriven, fy = 1;
+        add(p, X[n + k], r.second, grp, fy);
       }
     }
   }

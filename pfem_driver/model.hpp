@@ -41,10 +41,28 @@ void identity_history(double rec[PFEM_NHIST]);
 // Equilateral lattice of spacing h filling the case's body; groups set.
 // cutting / block: rows y = j h sqrt(3)/2 (j = 0..), odd rows shifted by h/2,
 //   x in [0, length]; the top row is the uncut surface.
-// tensile: rows symmetric about y = 0, x in [0, length]; the dog bone's
-//   half-width is grip_width/2 in the grips, width/2 in the midsection and
-//   a cosine fillet in between (no kink at either end).
+// tensile: a dog bone symmetric about y = 0 and x = length/2 whose nominal
+//   half-width is tensile_half_width(x).
+//   outline = lattice: rows y = j h sqrt(3)/2 truncated at the outline; the
+//     fillets become staircases of whole rows (a notch at every row end).
+//   outline = fitted (default): K = floor(w_mid / (h sqrt 3)) rows on each side
+//     of the axis, w_mid the mid-gauge width; every column keeps them and
+//     spreads them by S(x) = half_width(x) / half_width(mid-gauge) >= 1, so the
+//     outer rows lie on the outline scaled by K h sqrt(3) / w_mid (<= 1; 1 when
+//     w_mid is a multiple of h sqrt 3): no steps.  The mid-gauge lattice is
+//     exactly equilateral.  Columns are h/2 apart, or just so much more that
+//     no particle comes closer than h to another where the fan tilts the rows
+//     (the specimen grows by a few hundredths of h per fillet): H = h exactly.
+//     Grips (held / driven) are the columns whose lattice abscissa
+//     L/2 + k h/2 lies within grip_length of an end.
 Particles make_particles(const Case& c);
+
+// Nominal half-width of the tensile dog bone at x (undeformed, lattice abscissa):
+// grip_width/2 in the grips, a cosine fillet of length `transition` (tangent at
+// both ends), width/2 in the parallel midsection, times 1 - imperfection *
+// (1 + cos(2 pi d / imperfection_length)) / 2 within imperfection_length/2 of
+// the centre (d = |x - length/2|).
+double tensile_half_width(const Case::Geometry& g, double x);
 
 // Top of the lattice (the uncut surface) and the workpiece's right end.
 double lattice_top(const Particles& p);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "alpha_shape/alpha_shape.hpp"
@@ -28,8 +29,34 @@ Case tensile_case() {
   return parse_case_string(
       "[case]\nproblem = tensile\n[material]\nE = 210000\nnu = 0.3\nsy = 300\nk = 1600\nm = 0.8\n"
       "[pfem]\nalpha = 0.7\n[geometry]\nh = 1\nlength = 40\nwidth = 6\ngrip_width = 10\ngrip_length = 8\n"
-      "transition = 4\ngauge_length = 12\n[drive]\ntotal = 10\nsteps = 10\n",
+      "transition = 4\ngauge_length = 12\noutline = lattice\n[drive]\ntotal = 10\nsteps = 10\n",
       "ten.case");
+}
+// A fitted dog bone like the shipped tensile cases, shorter: 11 rows, grips 1.2x
+// the midsection, a 1 % narrower mid-gauge.
+std::string fitted_text(const std::string& extra = "", double alpha = 0.7, bool imperfect = true) {
+  std::ostringstream s;
+  s << "[case]\nproblem = tensile\n[material]\nE = 210000\nnu = 0.3\nsy = 300\nk = 1600\nm = 0.8\n"
+       "[pfem]\nalpha = "
+    << alpha
+    << "\n[geometry]\nh = 1\nlength = 80\nwidth = 8.75\ngrip_width = 10.5\ngrip_length = 10\n"
+       "transition = 20\ngauge_length = 16\n"
+    << (imperfect ? "imperfection = 0.01\nimperfection_length = 20\n" : "") << extra
+    << "[drive]\ntotal = 10\nsteps = 10\n";
+  return s.str();
+}
+// The upper outline of the undeformed alpha shape: the largest |dy| over its
+// boundary segments above the axis whose ends lie in x0 <= x <= x1 (the grip
+// end faces left out).  Row ends of a truncated lattice are segments at 60 deg.
+double largest_outline_step(const Particles& p, double alpha, double x0, double x1) {
+  Mesh m = build_mesh(p, alpha);
+  double step = 0;
+  for (auto& e : m.shape.boundary) {
+    const Eigen::Vector2d &a = p.X[e[0]], &b = p.X[e[1]];
+    if (a.y() <= 0 || b.y() <= 0 || std::min(a.x(), b.x()) < x0 || std::max(a.x(), b.x()) > x1) continue;
+    step = std::max(step, std::abs(a.y() - b.y()));
+  }
+  return step;
 }
 std::string slurp(const std::string& f) {
   std::ifstream in(f);
@@ -156,4 +183,136 @@ TEST(DriverVtk, VtuAndPvdAreWellFormed) {
   std::string v = slurp(dir + "/r.pvd");
   EXPECT_NE(v.find("timestep=\"0.5\" group=\"\" part=\"0\" file=\"b.vtu\""), std::string::npos) << v;
   EXPECT_NE(v.find("part=\"1\" file=\"tool.vtu\""), std::string::npos) << v;
+}
+
+// outline = fitted: the rows fan out so that the outline has no steps, H stays
+// the lattice spacing, the mid-gauge is an exact equilateral lattice narrowed
+// by the stated imperfection, and the undeformed body is one alpha shape.
+TEST(DriverLattice, FittedDogBoneOutlineSmoothAndHIsTheSpacing) {
+  Case c = parse_case_string(fitted_text(), "fit.case");
+  Particles p = make_particles(c);
+  const double h = 1, dy = std::sqrt(3.0) / 2;
+  // H = h: no two particles closer than h (all pairs), and some exactly h apart
+  EXPECT_NEAR(p.H, h, 1e-12);
+  double dmin = 1e9;
+  for (size_t i = 0; i < p.size(); ++i)
+    for (size_t j = i + 1; j < p.size(); ++j) dmin = std::min(dmin, (p.X[i] - p.X[j]).norm());
+  EXPECT_GE(dmin, h * (1 - 1e-12));
+  // the outline: along fillets and midsection (grip end faces excluded) no step
+  // between neighbouring outline particles (h apart in x) larger than 0.1 h (the
+  // fillet's steepest slope is 0.07 here); the truncated lattice (outline =
+  // lattice) of the same specimen has steps of a whole row
+  const double step = largest_outline_step(p, c.alpha, 1, 79);
+  EXPECT_LE(step, 0.1 * h);
+  Case cl = parse_case_string(fitted_text("outline = lattice\n", 0.7, false), "lat.case");
+  const double step_lattice = largest_outline_step(make_particles(cl), cl.alpha, 1, 79);
+  EXPECT_GE(step_lattice, 0.8 * dy);  // the staircase fillets: a whole row (h sqrt(3)/2) at once
+  RecordProperty("largest_outline_step_fitted", std::to_string(step));
+  RecordProperty("largest_outline_step_lattice", std::to_string(step_lattice));
+  // the outer rows lie on the nominal outline scaled by K dy / mid-gauge half-width
+  // (to 1e-3 h: the particles' x differ from the lattice abscissa by the fan's gaps)
+  const int K = 5;  // floor(8.75 * 0.99 / 2 / dy)
+  const double scale = K * dy / (8.75 / 2 * 0.99);
+  Mesh m0 = build_mesh(p, c.alpha);
+  double ymin_par = 1e9, ymax_par = 0;
+  int on_outline = 0;
+  for (auto& e : m0.shape.boundary)
+    for (int i : e) {
+      const Eigen::Vector2d& X = p.X[i];
+      if (X.x() < 1 || X.x() > 79) continue;  // grip end faces
+      EXPECT_NEAR(std::abs(X.y()), scale * tensile_half_width(c.geometry, X.x()), 1e-3) << X.transpose();
+      ++on_outline;
+      if (X.x() > 30 && X.x() < 50) {  // the parallel midsection
+        ymin_par = std::min(ymin_par, std::abs(X.y()));
+        ymax_par = std::max(ymax_par, std::abs(X.y()));
+      }
+    }
+  EXPECT_GE(on_outline, 4 * 78);  // both sides, both ends of every segment
+  EXPECT_NEAR(ymin_par, K * dy, 1e-3);                // mid-gauge: the equilateral lattice's outer row
+  EXPECT_NEAR(ymin_par / ymax_par, 1 - 0.01, 1e-3);   // 1 % narrower than the gauge ends
+  // mid-gauge: every interior particle has 6 neighbours at h (to the 5e-3 h the dip tilts the rows)
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (std::abs(p.X[i].x() - 40) > 1.5 || std::abs(p.X[i].y()) > 3) continue;
+    int nb = 0;
+    for (size_t j = 0; j < p.size(); ++j)
+      if (j != i && (p.X[i] - p.X[j]).norm() < h * (1 + 5e-3)) ++nb;
+    EXPECT_EQ(nb, 6) << p.X[i].transpose();
+  }
+  // one body at the case's alpha: one loop, everything meshed, no triangle whose
+  // circumradius comes within 2 % of r = alpha H
+  Mesh m = build_mesh(p, c.alpha);
+  EXPECT_EQ(m.shape.loops.size(), 1u);
+  EXPECT_TRUE(m.unmeshed.empty());
+  double Rmax = 0;
+  for (auto& t : m.tri) {
+    Eigen::Vector2d a = p.X[t[0]], b = p.X[t[1]], d = p.X[t[2]];
+    double la = (b - d).norm(), lb = (a - d).norm(), lc = (a - b).norm();
+    double A = 0.5 * std::abs((b - a).x() * (d - a).y() - (b - a).y() * (d - a).x());
+    Rmax = std::max(Rmax, la * lb * lc / (4 * A));
+  }
+  EXPECT_LT(Rmax, 0.98 * c.alpha * p.H);
+  RecordProperty("largest_circumradius", std::to_string(Rmax));
+  // symmetric about x = 40 and y = 0; grips by column, the specimen only a few
+  // hundredths of h longer than `length` (the fan's extra column gaps)
+  double xmin = 1e9, xmax = -1e9;
+  for (size_t i = 0; i < p.size(); ++i) {
+    xmin = std::min(xmin, p.X[i].x());
+    xmax = std::max(xmax, p.X[i].x());
+    bool my = false, mx = false;
+    for (size_t j = 0; j < p.size(); ++j) {
+      my = my || (p.X[j] - Eigen::Vector2d(p.X[i].x(), -p.X[i].y())).norm() < 1e-9;
+      mx = mx || (p.X[j] - Eigen::Vector2d(80 - p.X[i].x(), p.X[i].y())).norm() < 1e-9;
+    }
+    EXPECT_TRUE(my && mx) << p.X[i].transpose();
+    if (p.group[i] == kHeld) EXPECT_LT(p.X[i].x(), 10);
+    if (p.group[i] == kDriven) EXPECT_GT(p.X[i].x(), 70);
+    if (p.X[i].x() > 10.1 && p.X[i].x() < 69.9) EXPECT_EQ(p.group[i], kFree);
+  }
+  EXPECT_NEAR(xmax - xmin, 80, 0.1);
+  EXPECT_GE(xmax - xmin, 80 - 1e-9);
+}
+
+// The case reader: outline values, imperfection only with a fitted outline, and a
+// grip too wide for the fan at this alpha, each with the key named.
+TEST(DriverLattice, FittedDogBoneCaseErrors) {
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_case_string(text, "e.case");
+    } catch (const CaseError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string e = error_of(fitted_text("outline = smooth\n"));
+  EXPECT_NE(e.find("`outline`"), std::string::npos) << e;
+  EXPECT_NE(e.find("fitted or lattice"), std::string::npos) << e;
+  e = error_of(fitted_text("outline = lattice\n"));
+  EXPECT_NE(e.find("`imperfection`"), std::string::npos) << e;
+  EXPECT_NE(e.find("needs outline = fitted"), std::string::npos) << e;
+  std::string wide = fitted_text();
+  wide.replace(wide.find("grip_width = 10.5"), 17, "grip_width = 17.5");
+  e = error_of(wide);
+  EXPECT_NE(e.find("`grip_width`"), std::string::npos) << e;
+  EXPECT_NE(e.find("too wide for outline = fitted"), std::string::npos) << e;
+  EXPECT_EQ(error_of(fitted_text()), "");
+  // alpha 0.62 allows a fan of about 1.1 only
+  EXPECT_NE(error_of(fitted_text("", 0.62)).find("too wide"), std::string::npos);
+  std::string cut = "[case]\nproblem = cutting\n[material]\nE = 1\nnu = 0.3\nsy = 1\nk = 1\nm = 1\n[pfem]\n"
+                    "alpha = 0.8\n[geometry]\nh = 0.1\nlength = 3\nheight = 1\nimperfection = 0.01\n"
+                    "[tool]\ndepth_of_cut = 0.3\nrake_angle = 10\nclearance_angle = 7\n[drive]\ntotal = 1\nsteps = 1\n";
+  EXPECT_NE(error_of(cut).find("only for problem = tensile"), std::string::npos);
+}
+
+// The shipped tensile cases: H = h and no outline step above 0.1 h.
+TEST(DriverLattice, ShippedTensileCasesAreFittedAndSmooth) {
+  for (const char* a : {"07", "08", "09"}) {
+    Case c = parse_case_file(std::string("inputs/tensile_alpha") + a + ".case");
+    ASSERT_EQ(c.geometry.outline, Outline::fitted) << a;
+    Particles p = make_particles(c);
+    EXPECT_NEAR(p.H, c.geometry.h, 1e-12) << a;
+    EXPECT_LE(largest_outline_step(p, c.alpha, 1, c.geometry.length - 1), 0.1 * c.geometry.h) << a;
+    Mesh m = build_mesh(p, c.alpha);
+    EXPECT_EQ(m.shape.loops.size(), 1u) << a;
+    EXPECT_TRUE(m.unmeshed.empty()) << a;
+  }
 }

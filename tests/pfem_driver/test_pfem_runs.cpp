@@ -57,7 +57,10 @@ std::string small_cut(int steps, double total, int decks_every) {
 }  // namespace
 
 // A dog bone pulled apart separates; the boundary segments that break at
-// separation have stretched to lambda = l/H close to 2 alpha (eq. 8).
+// separation have stretched to lambda = l/H close to 2 alpha (eq. 8), and they
+// lie in the gauge section, away from the fillets: a fitted specimen (7 rows,
+// grips 1.24x the midsection, 16 h cosine fillets) with a 1 % narrower
+// mid-gauge necks and separates in the middle.
 //
 // Tolerance: a segment of the alpha complex is never longer than 2r, so before
 // it breaks lambda <= 2 alpha exactly.  A Gabriel boundary segment breaks
@@ -68,13 +71,14 @@ std::string small_cut(int steps, double total, int decks_every) {
 // passes r, earlier than 2 alpha; we require the largest broken stretch to be
 // within [2 alpha - 0.15, 2 alpha + 0.15] and none above 2 alpha + 0.15.
 TEST(PfemRun, TensileSpecimenSeparatesAtTwoAlpha) {
-  const double alpha = 0.62;  // lambda_c = 1.24: separates within ~30 steps
+  const double alpha = 0.7;  // lambda_c = 1.4
   std::ostringstream s;
   s << "[case]\nproblem = tensile\n[material]\nE = 210000\nnu = 0.3\nsy = 300\nk = 1600\nm = 0.8\n"
        "[pfem]\nalpha = "
     << alpha
-    << "\n[geometry]\nh = 1\nlength = 40\nwidth = 4\ngrip_width = 8\ngrip_length = 8\ntransition = 4\n"
-       "gauge_length = 12\n[drive]\ntotal = 16\nsteps = 160\n[output]\nevery = 20\nprogress = no\n";
+    << "\n[geometry]\nh = 1\nlength = 72\nwidth = 5.25\ngrip_width = 6.5\ngrip_length = 3\ntransition = 24\n"
+       "gauge_length = 12\noutline = fitted\nimperfection = 0.01\nimperfection_length = 10\n"
+       "[drive]\ntotal = 30\nsteps = 150\n[output]\nevery = 20\nprogress = no\n";
   Case c = parse_case_string(s.str(), "tensile.case");
   std::vector<std::set<std::pair<int, int>>> bnd;  // boundary segments of each step's mesh
   std::vector<std::vector<Eigen::Vector2d>> pos;   // positions the mesh was built on
@@ -94,7 +98,7 @@ TEST(PfemRun, TensileSpecimenSeparatesAtTwoAlpha) {
   const auto& after = bnd.back();
   const auto& x = pos.back();
   const Particles p0 = make_particles(c);
-  double lam_max = 0;
+  double lam_max = 0, xb_max = 0;
   int broken = 0;
   for (auto& e : before) {
     if (after.count(e)) continue;
@@ -107,9 +111,15 @@ TEST(PfemRun, TensileSpecimenSeparatesAtTwoAlpha) {
         if (std::make_pair(std::min(i, j), std::max(i, j)) == e) in_new_mesh = true;
       }
     if (in_new_mesh) continue;
-    if (std::abs((p0.X[e.first] - p0.X[e.second]).norm() - p0.H) > 1e-9) continue;  // lattice neighbours
+    // lattice neighbours (h apart, up to the 0.3 % the fitted rows' fan and dip add)
+    if ((p0.X[e.first] - p0.X[e.second]).norm() > 1.01 * p0.H) continue;
     double lam = (x[e.first] - x[e.second]).norm() / p0.H;
     EXPECT_LE(lam, 2 * alpha + 0.15) << e.first << "-" << e.second;
+    // in the gauge section (|X - 36| <= L/2 = 6), 3 h or more from the fillets (|X - 36| = 9)
+    for (int i : {e.first, e.second}) {
+      EXPECT_LE(std::abs(p0.X[i].x() - 36), 6.0) << "broken at X = " << p0.X[i].transpose();
+      xb_max = std::max(xb_max, std::abs(p0.X[i].x() - 36));
+    }
     lam_max = std::max(lam_max, lam);
     ++broken;
   }
@@ -118,6 +128,7 @@ TEST(PfemRun, TensileSpecimenSeparatesAtTwoAlpha) {
   RecordProperty("broken_segments", broken);
   RecordProperty("largest_broken_stretch", std::to_string(lam_max));
   RecordProperty("separation_step", S.steps);
+  RecordProperty("broken_farthest_from_centre", std::to_string(xb_max));
   // forces.csv ends at separation and l/L > 1
   std::string csv = slurp(tmpdir("tensile") + "/forces.csv");
   EXPECT_NE(csv.find("step,u,l_over_L,reaction"), std::string::npos);
