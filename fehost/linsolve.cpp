@@ -128,14 +128,17 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
   if (symmetric && s.chol_ok) {
     s.A.x = const_cast<double*>(Ax);
     if (!s.L) {
-      // nested dissection (METIS) beats AMD on large 2D meshes; the analysis
-      // runs once per mesh
-      if (s.n > 20000) {
-        s.cc.nmethods = 1;
-        s.cc.method[0].ordering = CHOLMOD_METIS;
-      }
+      // AMD up to 300k equations: on 2D T3 meshes to 200k equations METIS's
+      // orderings save 10-20 % of the flops but no factorisation time (BLAS
+      // on small supernodes) and its analysis costs 5-6x AMD's, once per
+      // mesh, i.e. per PFEM step (20k-particle step, 39 936 equations:
+      // analysis 0.15 -> 0.03 s, numerical factorisation 82 -> 79 ms).
+      // Nested dissection (METIS) above that.
+      s.cc.nmethods = 1;
+      s.cc.method[0].ordering = s.n > 300000 ? CHOLMOD_METIS : CHOLMOD_AMD;
       // larger relaxed supernodes (CHOLMOD's default 4, 16, 48): fewer, bigger
       // BLAS calls; ~25 % faster on 2D T3 meshes for a little more fill
+      // (32, 128, 384 and 8, 32, 96 measured slower on the 20k step)
       s.cc.nrelax[0] = 16;
       s.cc.nrelax[1] = 64;
       s.cc.nrelax[2] = 192;
