@@ -412,50 +412,92 @@ class Host {
 
   // Node graph -> full CSC pattern of the free dofs; rows sorted because
   // equations are numbered node by node.  Then each element's scatter map.
+  // Flat arrays (no vector per node): the pattern is rebuilt for every PFEM step.
   void setup_pattern() {
-    std::vector<std::vector<int>> nb(numnp_);
+    // node adjacency (self included) in CSR: counts, fill, sort + unique per node
+    std::vector<int> noff(numnp_ + 1, 0);
+    for (int e = 0; e < numel_; ++e) {
+      const int* ix = &dk_.ix[(size_t)nen_ * e];
+      int nel = 0;
+      for (int a = 0; a < nen_; ++a) nel += ix[a] > 0;
+      for (int a = 0; a < nen_; ++a)
+        if (ix[a] > 0) noff[ix[a]] += nel;
+    }
+    for (int n = 0; n < numnp_; ++n) noff[n + 1] += noff[n];
+    std::vector<int> adj(noff[numnp_]), fill(noff.begin(), noff.end() - 1);
     for (int e = 0; e < numel_; ++e) {
       const int* ix = &dk_.ix[(size_t)nen_ * e];
       for (int a = 0; a < nen_; ++a)
         if (ix[a] > 0)
           for (int b = 0; b < nen_; ++b)
-            if (ix[b] > 0) nb[ix[a] - 1].push_back(ix[b] - 1);
+            if (ix[b] > 0) adj[fill[ix[a] - 1]++] = ix[b] - 1;
     }
-    for (auto& v : nb) {
-      std::sort(v.begin(), v.end());
-      v.erase(std::unique(v.begin(), v.end()), v.end());
+    std::vector<int> nlen(numnp_);  // unique neighbours of node n: adj[noff[n] .. + nlen[n]]
+    for (int n = 0; n < numnp_; ++n) {
+      int* b = adj.data() + noff[n];
+      int* e = adj.data() + noff[n + 1];
+      std::sort(b, e);
+      nlen[n] = (int)(std::unique(b, e) - b);
     }
+    // free dofs per node and the first free equation of each node
+    std::vector<int> nfree(numnp_, 0), eq0(numnp_, -1);
+    for (int n = 0; n < numnp_; ++n)
+      for (int i = 0; i < ndf_; ++i) {
+        const int r = eq_[(size_t)ndf_ * n + i];
+        if (r < 0) continue;
+        if (eq0[n] < 0) eq0[n] = r;
+        ++nfree[n];
+      }
     Ap_.assign(neq_ + 1, 0);
-    Ai_.clear();
+    long nnz = 0;
+    for (int n = 0; n < numnp_; ++n) {
+      if (!nfree[n]) continue;
+      int col = 0;
+      for (int k = 0; k < nlen[n]; ++k) col += nfree[adj[noff[n] + k]];
+      for (int i = 0; i < ndf_; ++i) {
+        const int c = eq_[(size_t)ndf_ * n + i];
+        if (c < 0) continue;
+        nnz += col;
+        Ap_[c + 1] = (int)nnz;
+      }
+    }
+    Ai_.resize(nnz);
     for (int n = 0; n < numnp_; ++n)
       for (int i = 0; i < ndf_; ++i) {
         const int c = eq_[(size_t)ndf_ * n + i];
         if (c < 0) continue;
-        for (int m : nb[n])
+        int* out = Ai_.data() + Ap_[c];
+        for (int k = 0; k < nlen[n]; ++k) {
+          const int m = adj[noff[n] + k];
           for (int j = 0; j < ndf_; ++j) {
             const int r = eq_[(size_t)ndf_ * m + j];
-            if (r >= 0) Ai_.push_back(r);
+            if (r >= 0) *out++ = r;
           }
-        Ap_[c + 1] = (int)Ai_.size();
+        }
       }
     Ax_.assign(Ai_.size(), 0.0);
     res_.nnz = (long)Ai_.size();
+    // scatter map: the free rows of node b in a column are consecutive, so one
+    // search per (column, node) instead of per entry
     scat_.assign((size_t)numel_ * nst_ * nst_, -1);
-    std::vector<int> le(nst_);
     for (int e = 0; e < numel_; ++e) {
       const int* ix = &dk_.ix[(size_t)nen_ * e];
-      for (int a = 0; a < nen_; ++a)
-        for (int i = 0; i < ndf_; ++i) le[i + ndf_ * a] = ix[a] > 0 ? eq_[(size_t)ndf_ * (ix[a] - 1) + i] : -1;
       int* sc = &scat_[(size_t)nst_ * nst_ * e];
-      for (int cj = 0; cj < nst_; ++cj) {
-        const int c = le[cj];
-        if (c < 0) continue;
-        const int* b = Ai_.data() + Ap_[c];
-        const int* en = Ai_.data() + Ap_[c + 1];
-        for (int ri = 0; ri < nst_; ++ri) {
-          const int r = le[ri];
-          if (r < 0) continue;
-          sc[ri + nst_ * cj] = (int)(std::lower_bound(b, en, r) - Ai_.data());
+      for (int a = 0; a < nen_; ++a) {
+        if (ix[a] <= 0) continue;
+        for (int i = 0; i < ndf_; ++i) {
+          const int c = eq_[(size_t)ndf_ * (ix[a] - 1) + i];
+          if (c < 0) continue;
+          const int cj = i + ndf_ * a;
+          const int* cb = Ai_.data() + Ap_[c];
+          const int* ce = Ai_.data() + Ap_[c + 1];
+          for (int bn = 0; bn < nen_; ++bn) {
+            const int m = ix[bn] - 1;
+            if (m < 0 || !nfree[m]) continue;
+            int pos = (int)(std::lower_bound(cb, ce, eq0[m]) - Ai_.data());
+            for (int j = 0; j < ndf_; ++j)
+              if (eq_[(size_t)ndf_ * m + j] >= 0) sc[j + ndf_ * bn + nst_ * cj] = pos++;
+          }
         }
       }
     }
