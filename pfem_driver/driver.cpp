@@ -97,9 +97,13 @@ Forces measure_forces(const Case& c, const Particles& p_before, const Mesh& m, c
 
 double max_penetration(const Particles& p, const Mesh& m, const pfem_contact_params& tool) {
   double pen = 0;
+  // a particle inside the tool is within its face length (+ edge radius) of the
+  // vertex, as contact_candidates assumes: the distance only for those
+  const double box = tool.face_length + tool.edge_radius;
   for (size_t i = 0; i < p.size(); ++i) {
     if (!m.meshed[i]) continue;
     const double x[2] = {p.x[i].x(), p.x[i].y()};
+    if (std::abs(x[0] - tool.tip_x) > box || std::abs(x[1] - tool.tip_y) > box) continue;
     double g = 0;
     pfem_tool_distance(&tool, x, &g, nullptr, nullptr);
     pen = std::max(pen, -g);
@@ -203,6 +207,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     const auto t0 = clock::now();
     if (step > 0) mesh = build_mesh(p, c.alpha);
     const double t_mesh = secs(t0);
+    const auto tb = clock::now();
     const double du = std::min(du_nom * factor, c.drive.total - u);
     DeckSpec spec;
     spec.step = step + 1;
@@ -213,6 +218,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
       spec.tool = &tool;
       spec.contact = contact_candidates(c, p, mesh, tool, du);
     }
+    const double t_bc = secs(tb);
     const auto t1 = clock::now();
     char dname[64];
     std::snprintf(dname, sizeof dname, "decks/step_%04d.inp", step + 1);
@@ -249,11 +255,10 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
       S.message = o.str();
       break;
     }
-    const Forces F = measure_forces(c, p, mesh, r, spec);
     if (hooks.on_step) hooks.on_step(step + 1, p, mesh, r);
     const auto t3 = clock::now();
+    const Forces F = measure_forces(c, p, mesh, r, spec);
     update_particles(p, mesh, r);
-    const double t_update = secs(t3);
     u += du;
     ++step;
     tries = 0;
@@ -263,7 +268,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     S.u = u;
     S.newton += newton;
 
-    double pen = cutting ? max_penetration(p, mesh, tool) : 0;
+    const double pen = cutting ? max_penetration(p, mesh, tool) : 0;
     S.max_penetration = std::max(S.max_penetration, pen);
     double lL = 1;
     bool connected = true;
@@ -286,21 +291,25 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
           << mesh.unmeshed.size() << "\n";
     csv.flush();
     S.last = F;
+    const double t_update = secs(t3);  // forces, particle update, penetration, gauge marks, csv
+    const bool last = u >= c.drive.total * (1 - 1e-12);
+    const bool stop_sep = tensile && !connected;
+    const auto t4 = clock::now();
+    if (step % c.output.every == 0 || last || stop_sep) write_output(step, u);
+    const double t_output = secs(t4);
     {
       char b[512];
       std::snprintf(b, sizeof b,
                     "step %d u %.6g du %.4g | %zu elements, %zu boundary segments, %zu loops, %zu without "
                     "element (%zu isolated, %zu singular edges), %d held floating | %zu contact | newton %d cutbacks %d | "
-                    "F %.6g %.6g contact %.6g %.6g pen %.3g | mesh %.3fs deck %.3fs solve %.3fs update %.3fs",
+                    "F %.6g %.6g contact %.6g %.6g pen %.3g | mesh %.3fs bc %.3fs deck %.3fs solve %.3fs update %.3fs "
+                    "output %.3fs",
                     step, u, du, mesh.tri.size(), mesh.shape.boundary.size(), mesh.shape.loops.size(),
                     mesh.unmeshed.size(), mesh.shape.isolated.size(), mesh.shape.singular_edges.size(),
-                    bc.floating, spec.contact.size(), newton, r.cutbacks, F.rx, F.ry, F.cx, F.cy, pen, t_mesh, t_deck, t_solve,
-                    t_update);
+                    bc.floating, spec.contact.size(), newton, r.cutbacks, F.rx, F.ry, F.cx, F.cy, pen, t_mesh, t_bc, t_deck,
+                    t_solve, t_update, t_output);
       say(b);
     }
-    const bool last = u >= c.drive.total * (1 - 1e-12);
-    bool stop_sep = tensile && !connected;
-    if (step % c.output.every == 0 || last || stop_sep) write_output(step, u);
     if (c.output.progress) {
       double el = secs(t_start), left = el / u * (c.drive.total - u);
       char b[256];
