@@ -685,7 +685,9 @@ class Host {
     const std::vector<double>& u_prev = u_prev_;
     double s = 1.0;
     apply_update(u_prev, s);
-    if (line_search_ && energy > 0 && !line_search(u_prev, energy, s)) {
+    // converged by the energy test already: no next TANG to form a tangent for
+    const bool last = energy <= tol_ * e0_;
+    if (line_search_ && energy > 0 && !line_search(u_prev, energy, s, !last)) {
       why = "line search: " + element_failure();
       return false;
     }
@@ -745,15 +747,16 @@ class Host {
   // FEAP-style energy line search: g(s) = du . R(u0 + s du), g(0) = energy;
   // accept s when |g(s)| <= tol |g(0)|; regula falsi on [0, 1].  An element
   // failure at s halves it.
-  // The s = 1 pass is an isw 3 pass (RunOptions::line_search_tangent): when
-  // s = 1 is accepted the next TANG uses its tangent; R is the same.  After
+  // The s = 1 pass is an isw 3 pass (RunOptions::line_search_tangent) unless
+  // Newton has converged (want_k false): when s = 1 is accepted the next TANG
+  // uses its tangent; R is the same.  After
   // the search the state at the accepted s keeps its pass (evaluated_).
-  bool line_search(const std::vector<double>& u0, double g0, double& s) {
+  bool line_search(const std::vector<double>& u0, double g0, double& s, bool want_k) {
     double s_eval = -1;  // the last successful pass was at u0 + s_eval du
     bool tang_eval = false;
     auto g_at = [&](double st, bool& ok) {
       apply_update(u0, st);
-      const bool with_k = st == 1.0 && opt_.line_search_tangent;
+      const bool with_k = st == 1.0 && want_k && opt_.line_search_tangent;
       // u is at the prescribed targets (s = 1): the bc correction is zero
       ok = assemble(with_k ? 3 : 6, with_k) == 0;
       s_eval = ok ? st : -1;
