@@ -227,3 +227,24 @@ TEST(DriverDeck, MessagesNameTheLineOfTheWrittenDeck) {
       << r.message;
   EXPECT_NE(r.message.find("element 8"), std::string::npos) << r.message;
 }
+
+// [drive] tolerance: TOL,,tolerance in the step decks (default 1e-12); 0 = no
+// TOL record (fehost's default 1e-16); out of [0, 1) is a case error.
+TEST(DriverDeck, ToleranceKeyGoesIntoTheBatch) {
+  RealStep s = real_step();
+  auto tol_of = [](const fehost::Deck& d) {
+    for (const auto& c : d.batches.at(0))
+      if (c.name == "tol") return c.v[0];
+    return -1.0;
+  };
+  EXPECT_EQ(tol_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 1e-12);
+  s.c.drive.tolerance = 0;
+  EXPECT_EQ(tol_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), -1.0);
+  const std::string base =
+      "[material]\nE = 210000\nnu = 0.3\nsy = 235\nk = 2100\nm = 1\n[pfem]\nalpha = 0.8\n[geometry]\nh = 0.2\n"
+      "length = 2\nheight = 1\n[tool]\ndepth_of_cut = 0.5\nrake_angle = 10\nclearance_angle = 7\n[drive]\n"
+      "total = 1\nsteps = 10\n";
+  EXPECT_EQ(parse_case_string(base + "tolerance = 1e-10\n", "t.case").drive.tolerance, 1e-10);
+  EXPECT_THROW(parse_case_string(base + "tolerance = 1\n", "t.case"), CaseError);
+  EXPECT_THROW(parse_case_string(base + "tolerance = -1e-12\n", "t.case"), CaseError);
+}

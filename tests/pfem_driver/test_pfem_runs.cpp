@@ -267,6 +267,18 @@ TEST(PfemRun, FailedStepRetriesThenStopsWithOutputsIntact) {
   EXPECT_EQ(count_lines(dir + "/forces.csv"), S.steps + 2);
   EXPECT_NE(slurp(dir + "/log.txt").find("retries exhausted"), std::string::npos);
   EXPECT_NE(slurp(dir + "/run.pvd").find("</VTKFile>"), std::string::npos);
+  // the failing deck is kept (the in-memory deck's text): fehost on it fails
+  // with the message the in-process solve gave
+  const size_t at = S.message.find("its deck: ");
+  ASSERT_NE(at, std::string::npos) << S.message;
+  const fehost::Deck d = fehost::parse_deck_file(S.message.substr(at + 10));
+  fehost::RunOptions opt;
+  opt.write_outputs = false;
+  opt.quiet = true;
+  const fehost::RunResult r = fehost::solve(d, opt);
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_NE(S.message.find("(" + r.message + ")"), std::string::npos) << S.message << "\n" << r.message;
 }
 
 // `pfem run` on a bad case file: FILE:LINE naming the key, exit 1, no run folder.
