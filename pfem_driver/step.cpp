@@ -293,6 +293,11 @@ fehost::RunResult solve_deck(const fehost::Deck& d) {
   opt.write_outputs = false;
   opt.quiet = true;
   fehost::RunResult r;
+  if (d.numel <= 0) {  // as the parser of its text would say (the body has no triangle left)
+    r.ok = false;
+    r.message = d.file + ":2: control record: numel must be positive";
+    return r;
+  }
   try {
     r = fehost::solve(d, opt);
   } catch (const std::exception& e) {

@@ -248,3 +248,17 @@ TEST(DriverDeck, ToleranceKeyGoesIntoTheBatch) {
   EXPECT_THROW(parse_case_string(base + "tolerance = 1\n", "t.case"), CaseError);
   EXPECT_THROW(parse_case_string(base + "tolerance = -1e-12\n", "t.case"), CaseError);
 }
+
+// A step whose body has no triangle left fails like the text of its deck
+// would (numel = 0 in the control record), not inside fehost.
+TEST(DriverDeck, DeckWithoutElementsFailsCleanly) {
+  RealStep s = real_step();
+  s.m.tri.clear();
+  s.m.meshed.assign(s.p.size(), 0);
+  s.spec.contact.clear();
+  const fehost::Deck d = build_deck(s.c, s.p, s.m, s.bc, s.spec, "empty.inp");
+  const fehost::RunResult r = solve_deck(d);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("numel must be positive"), std::string::npos) << r.message;
+  EXPECT_THROW(fehost::parse_deck_string(fehost::format_deck(d), "empty.inp"), fehost::DeckError);
+}
