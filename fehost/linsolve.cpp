@@ -15,8 +15,8 @@ namespace {
 
 // Debian's CHOLMOD runs small OpenMP regions (per-supernode scatter loops) with
 // a team of CHOLMOD_OMP_NUM_THREADS (4) whatever the machine: on 2 cores that
-// oversubscribes (futex storms, 1.3x the CPU of a serial run), a team of 2 on
-// a busy 2-core machine spins (10x).  OmpSerial makes the regions of the
+// oversubscribes (futex storms; 20k cutting step: 1.8x the factorisation CPU
+// of serial regions), and a team of 2 on a busy 2-core machine spins (10x).  OmpSerial makes the regions of the
 // calling thread serial (max-active-levels 0) for the duration of a CHOLMOD
 // call.  The libgomp entry points are looked up at run time: a CHOLMOD built
 // without OpenMP needs nothing, and fehost needs no -fopenmp.
@@ -219,4 +219,3 @@ bool LinearSolver::solve(const double* b, double* x) {
 }
 
 }  // namespace fehost
-
