@@ -69,6 +69,7 @@ void row(size_t n, double h, size_t elements, const char* which, const Parts& t,
 }  // namespace
 
 int main() {
+  double mean20k = -1;
   std::printf("PFEM cutting steps (paper's cutting material, tool engaged, du = h/10): the first timed step and the "
               "mean of %d consecutive steps\n",
               kSteps);
@@ -179,6 +180,7 @@ int main() {
       mean.add(t);
       if (k == kSteps) {
         mean.scale(1.0 / kSteps);
+        if (target == 20000) mean20k = mean.step;
         row(p.size(), h, m.tri.size(), "mean", mean, r.linear_solver.c_str(), target == 20000);
       }
     }
@@ -191,5 +193,8 @@ int main() {
       "the remainder of fehost::solve (isw 8 projection, reactions); update = update_particles + forces + "
       "penetration; step = wall time of the whole step; newton = Newton iterations (mean: per step); target: "
       "the 20k step <= 0.3 s (issue 4); peak MB = the process's peak resident memory so far\n");
+  if (mean20k >= 0)
+    std::printf("target (issue 4): a 20k-particle cutting step <= 0.3 s: mean of %d steps %.3f s: %s\n", kSteps,
+                mean20k, mean20k <= 0.3 ? "met" : "MISSED");
   return 0;
 }
