@@ -42,6 +42,10 @@ struct RunOptions {
   // accepted the next TANG uses it instead of a pass of its own (the same
   // iterates; false: the residual-only pass, for comparison)
   bool line_search_tangent = true;
+  // on the first solve: glibc keeps freed blocks up to 32 MiB (and 512 MiB of
+  // heap top) for reuse instead of returning them to the kernel (mallopt,
+  // process-wide): later solves in the process do not page-fault afresh
+  bool keep_freed_memory = true;
 };
 
 // Wall-clock seconds and counts, summed over the run (for benchmarks).

@@ -2,6 +2,8 @@
 // sparse assembly on a pattern built once, Newton with FEAP's energy test,
 // line search, load-step cutback, augmented-Lagrangian updates (AUGM,
 // isw = 10), outputs at the end.
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -1209,6 +1211,16 @@ class Host {
 }  // namespace
 
 RunResult solve(const Deck& deck, const RunOptions& opt) {
+  // glibc returns freed blocks above its (dynamic) mmap threshold to the
+  // kernel, so every solve of a PFEM run page-faults its pattern, scatter map
+  // and CHOLMOD factor in afresh (~10 us per page on this VM): keep blocks up
+  // to 32 MiB and the heap top (up to 512 MiB) for reuse, process-wide, once
+  static bool malloc_tuned = false;
+  if (opt.keep_freed_memory && !malloc_tuned) {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+    malloc_tuned = true;
+  }
   RunResult res;
   Host h(deck, opt, res);
   h.run();
