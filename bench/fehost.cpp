@@ -20,12 +20,13 @@
 //
 // Usage: bench_fehost [--sizes 10k,100k,200k,1M] [--no-ccx] [--no-scaling]
 //                     [--ccx-n N] [--ccx-steps S] [--line-search T|F]
-//        bench_fehost --deck FILE [--repeat N] [--log] [--cholmod-team] [--no-ls-tangent]
+//        bench_fehost --deck FILE [--repeat N] [--log] [--cholmod-team] [--no-ls-tangent] [--no-keep-memory]
 //   --line-search T adds FEAP's LINE,,0.8 to the part-B decks (default F).
 //   --deck: solves a deck (e.g. a PFEM step's, pfem run with decks_every = 1)
 //   N times and prints the timing breakdown of each run (wall and CPU);
 //   --log prints the Newton log, the others switch RunOptions
-//   (cholmod_serial = 0, line_search_tangent = false) for comparison.
+//   (cholmod_serial = 0, line_search_tangent = false, keep_freed_memory =
+//   false) for comparison.
 // Each scaling size runs in a forked child so that its peak RSS is its own.
 // Exit status 1 when a fehost run fails; a missing ccx only skips part B.
 #include "fehost/deck.hpp"
@@ -567,6 +568,7 @@ int main(int argc, char** argv) {
         if (a == "--log") opt.quiet = false;
         if (a == "--cholmod-team") opt.cholmod_serial = 0;
         if (a == "--no-ls-tangent") opt.line_search_tangent = false;
+        if (a == "--no-keep-memory") opt.keep_freed_memory = false;
       }
       return run_deck(argv[i + 1], repeat, opt);
     }
@@ -586,7 +588,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr, "usage: %s [--sizes 10k,100k,200k,1M] [--no-ccx] [--no-scaling] "
                            "[--ccx-n N] [--ccx-steps S] [--line-search T|F]\n"
-                           "       %s --deck FILE [--repeat N] [--log] [--cholmod-team] [--no-ls-tangent]\n"
+                           "       %s --deck FILE [--repeat N] [--log] [--cholmod-team] [--no-ls-tangent] [--no-keep-memory]\n"
                            "  --line-search T|F: FEAP's LINE,,0.8 in the CalculiX-comparison decks (default %s)\n",
                    argv[0], argv[0], LINE_DEFAULT ? "T" : "F");
       return 2;
