@@ -264,9 +264,15 @@ TEST(DriverLattice, FittedDogBoneOutlineSmoothAndHIsTheSpacing) {
       mx = mx || (p.X[j] - Eigen::Vector2d(80 - p.X[i].x(), p.X[i].y())).norm() < 1e-9;
     }
     EXPECT_TRUE(my && mx) << p.X[i].transpose();
-    if (p.group[i] == kHeld) EXPECT_LT(p.X[i].x(), 10);
-    if (p.group[i] == kDriven) EXPECT_GT(p.X[i].x(), 70);
-    if (p.X[i].x() > 10.1 && p.X[i].x() < 69.9) EXPECT_EQ(p.group[i], kFree);
+    if (p.group[i] == kHeld) {
+      EXPECT_LT(p.X[i].x(), 10);
+    }
+    if (p.group[i] == kDriven) {
+      EXPECT_GT(p.X[i].x(), 70);
+    }
+    if (p.X[i].x() > 10.1 && p.X[i].x() < 69.9) {
+      EXPECT_EQ(p.group[i], kFree);
+    }
   }
   EXPECT_NEAR(xmax - xmin, 80, 0.1);
   EXPECT_GE(xmax - xmin, 80 - 1e-9);
