@@ -1,6 +1,7 @@
 // pfem_driver/vtk.cpp — .vtu / .pvd writers.
 #include "pfem_driver/vtk.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -25,13 +26,17 @@ namespace {
 struct Buf {
   std::string s;
   char tmp[64];
+  // to_chars with general format and precision 9 prints what printf's "%.9g"
+  // prints, several times faster (the ASCII arrays of a 100k-particle .vtu)
   void num(double v) {
-    int n = std::snprintf(tmp, sizeof tmp, "%.9g ", std::isfinite(v) ? v : 0.0);
-    s.append(tmp, n);
+    char* e = std::to_chars(tmp, tmp + sizeof tmp - 1, std::isfinite(v) ? v : 0.0, std::chars_format::general, 9).ptr;
+    *e++ = ' ';
+    s.append(tmp, e - tmp);
   }
   void inum(long v) {
-    int n = std::snprintf(tmp, sizeof tmp, "%ld ", v);
-    s.append(tmp, n);
+    char* e = std::to_chars(tmp, tmp + sizeof tmp - 1, v).ptr;
+    *e++ = ' ';
+    s.append(tmp, e - tmp);
   }
   void str(const char* t) { s += t; }
 };
