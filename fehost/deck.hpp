@@ -96,6 +96,10 @@ struct Deck {
 // case, as the parser stores them).
 std::string format_deck(const Deck& d);
 
+// A number as format_deck writes it: the shortest text that reads back to the
+// same double (std::to_chars).  For data records built in memory.
+std::string format_number(double v);
+
 // Set every line number a Deck stores (Material::line, user_line, data record
 // lines, elem_line, BoundaryGroup::line and name "BOUN@LINE", Command::line,
 // PropTable::line) to the line format_deck(d) puts it on, so that the messages

@@ -23,8 +23,8 @@ struct TextSink {
   char b[40];
   void put(const char* t) { s += t; }
   void put(const std::string& t) { s += t; }
-  void num(double v) {
-    auto r = std::to_chars(b, b + sizeof b, v);  // shortest form that round-trips exactly
+  void num(double v) {  // format_number without a temporary string (the hot loop of large decks)
+    auto r = std::to_chars(b, b + sizeof b, v);
     s.append(b, r.ptr - b);
   }
   void inum(long v) {
@@ -352,6 +352,12 @@ void emit(const Deck& d, S& o, Deck* L) {
 
 }  // namespace
 
+std::string format_number(double v) {
+  char b[40];
+  auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
+
 std::string format_deck(const Deck& d) {
   validate(d);
   TextSink o;
@@ -372,11 +378,7 @@ struct Diff {
   std::string out;
   bool same() const { return out.empty(); }
   static bool bits_equal(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-  static std::string show(double v) {
-    char b[40];
-    auto r = std::to_chars(b, b + sizeof b, v);
-    return std::string(b, r.ptr);
-  }
+  static std::string show(double v) { return format_number(v); }
   static std::string show(long v) { return std::to_string(v); }
   static std::string show(const std::string& v) { return "'" + v + "'"; }
   template <class T>

@@ -161,11 +161,8 @@ std::vector<int> contact_candidates(const Case& c, const Particles& p, const Mes
 }
 
 namespace {
-std::string num(double v) {  // shortest representation that round-trips exactly
-  char b[40];
-  auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
-}
+std::string num(double v) { return fehost::format_number(v); }  // as format_deck writes numbers
+
 fehost::Command cmd(const char* name, const char* opt = "", int nv = 0, double v0 = 0) {
   fehost::Command c;
   c.name = name;
