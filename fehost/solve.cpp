@@ -916,6 +916,15 @@ class Host {
     return true;
   }
 
+  // Discard the unconverged iterates: u and nh3 back to the last accepted state
+  // (restore_nh3 also drops a formed tangent).
+  void back_to_accepted() {
+    u_ = un_;
+    restore_nh3();
+    evaluated_ = false;
+    std::fill(du_iter_.begin(), du_iter_.end(), 0.0);
+  }
+
   // A Newton loop with automatic cutback: the step t_n -> ttim is split in
   // halves until Newton converges (at most max_cutbacks halvings); converged
   // sub-steps are accepted on the way.
@@ -945,10 +954,7 @@ class Host {
     std::string last_why = why;
     // the step's solves before its AUGMs are discarded with it
     if (cont && !res_.newton_iterations.empty()) res_.newton_iterations.pop_back();
-    u_ = un_;
-    restore_nh3();
-    evaluated_ = tangent_ready_ = false;
-    std::fill(du_iter_.begin(), du_iter_.end(), 0.0);
+    back_to_accepted();
     while (t < t1 - eps) {
       if (cut) {
         if (depth >= opt_.max_cutbacks)
@@ -976,10 +982,7 @@ class Host {
       } else {
         if (fatal_) throw StepFailed{"step to t = " + fmt(ttim_) + ": " + why + "; last converged state t = " + fmt(t)};
         last_why = why;
-        u_ = un_;
-        restore_nh3();
-        evaluated_ = tangent_ready_ = false;
-        std::fill(du_iter_.begin(), du_iter_.end(), 0.0);
+        back_to_accepted();
         cut = true;
         streak = 0;
       }
