@@ -20,7 +20,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
+#include <vector>
 
 #include "fehost/deck.hpp"
 #include "pfem_driver/run.hpp"
@@ -68,7 +70,11 @@ void row(size_t n, double h, size_t elements, const char* which, const Parts& t,
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  // optional arguments: the particle counts to run (default 5000 20000 100000)
+  std::vector<int> sizes;
+  for (int a = 1; a < argc; ++a) sizes.push_back(std::atoi(argv[a]));
+  if (sizes.empty()) sizes = {5000, 20000, 100000};
   double mean20k = -1;
   std::printf("PFEM cutting steps (paper's cutting material, tool engaged, du = h/10): the first timed step and the "
               "mean of %d consecutive steps\n",
@@ -77,7 +83,7 @@ int main() {
               "particles", "h [mm]", "elements", "step", "newton", "cut", "linear solver", "alpha", "mesh", "bc",
               "build", "format", "setup", "assem", "factor", "solve", "rest", "update", "step", "target",
               "peak MB");
-  for (int target : {5000, 20000, 100000}) {
+  for (int target : sizes) {
     const double h = std::sqrt(5.0 * 2.0 / (target * std::sqrt(3.0) / 2));
     std::ostringstream s;
     s << "[case]\nproblem = cutting\n[material]\nE = 210000\nnu = 0.3\nsy = 235\nk = 2100\nm = 1\n"

@@ -5,53 +5,166 @@
 #include <umfpack.h>
 
 #include <dlfcn.h>
+#include <malloc.h>
+#include <sys/mman.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
 
 namespace fehost {
 
 namespace {
 
-// Debian's CHOLMOD runs small OpenMP regions (per-supernode scatter loops) with
-// a team of CHOLMOD_OMP_NUM_THREADS (4) whatever the machine: on 2 cores that
-// oversubscribes (futex storms; 20k cutting step: 1.8x the factorisation CPU
-// of serial regions), and a team of 2 on a busy 2-core machine spins (10x).  OmpSerial makes the regions of the
-// calling thread serial (max-active-levels 0) for the duration of a CHOLMOD
-// call.  The libgomp entry points are looked up at run time: a CHOLMOD built
-// without OpenMP needs nothing, and fehost needs no -fopenmp.
-using get_levels_fn = int (*)();
-using set_levels_fn = void (*)(int);
-using num_procs_fn = int (*)();
+// Debian's CHOLMOD runs small OpenMP regions (per-supernode clear and scatter
+// loops, ~5 000 per factorisation of a 20k-particle step) with a team of
+// CHOLMOD_OMP_NUM_THREADS (4) whatever the machine: on 2 cores that
+// oversubscribes (futex storms; 1.8x the factorisation CPU of serial regions).
+// Serialising the regions through libgomp (max-active-levels 0) still costs a
+// futex wake-up system call per region barrier (77 000 per 8 factorisations:
+// a third of the factorisation time on this VM).  So while OmpSerial is alive,
+// the calling thread's regions run as plain calls: GOMP_parallel below
+// interposes libgomp's (the executable's symbol wins) and calls the outlined
+// loop body once; CHOLMOD splits its static loops with omp_get_num_threads() /
+// omp_get_thread_num(), which outside any team are 1 and 0, so that call does
+// the whole loop.  Every other region (other threads, other libraries, or a
+// caller already inside a team) goes to libgomp unchanged.  The libgomp entry
+// points are looked up at run time: fehost needs no -fopenmp.
+using gomp_parallel_fn = void (*)(void (*)(void*), void*, unsigned, unsigned);
+using int_fn = int (*)();
 struct Omp {
-  get_levels_fn get = nullptr;
-  set_levels_fn set = nullptr;
+  gomp_parallel_fn parallel = nullptr;  // libgomp's GOMP_parallel
+  int_fn num_threads = nullptr;
   int procs = 0;
   Omp() {
-    get = reinterpret_cast<get_levels_fn>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
-    set = reinterpret_cast<set_levels_fn>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
-    auto np = reinterpret_cast<num_procs_fn>(dlsym(RTLD_DEFAULT, "omp_get_num_procs"));
+    parallel = reinterpret_cast<gomp_parallel_fn>(dlsym(RTLD_NEXT, "GOMP_parallel"));
+    num_threads = reinterpret_cast<int_fn>(dlsym(RTLD_DEFAULT, "omp_get_num_threads"));
+    auto np = reinterpret_cast<int_fn>(dlsym(RTLD_DEFAULT, "omp_get_num_procs"));
     procs = np ? np() : 0;
-    if (!get || !set) get = nullptr, set = nullptr;
   }
 };
 const Omp& omp() {
   static const Omp o;
   return o;
 }
+thread_local int t_serial = 0;  // OmpSerial depth of this thread
+std::atomic<long> g_plain_regions{0};
 struct OmpSerial {
-  int saved = -1;
-  explicit OmpSerial(bool on) {
-    if (!on || !omp().set) return;
-    saved = omp().get();
-    omp().set(0);
-  }
-  ~OmpSerial() {
-    if (saved >= 0) omp().set(saved);
-  }
+  bool on;
+  explicit OmpSerial(bool on_) : on(on_) { t_serial += on; }
+  ~OmpSerial() { t_serial -= on; }
 };
 
+// SuiteSparse's memory.  CHOLMOD allocates the factor's values anew for every
+// pattern, i.e. every PFEM step (20k particles: ~40 MB); glibc maps blocks
+// above 32 MiB (its largest M_MMAP_THRESHOLD) fresh from the kernel, and the
+// first touch of each 4 KiB page faults (10-18 us on this VM; 10 000 faults
+// per 20k step).  UMFPACK's numeric workspace is the same.  So SuiteSparse's
+// blocks of kBig and more come from here: mapped in 2 MiB multiples with
+// transparent huge pages where the kernel offers them (madvise), kept after
+// free (the kCached largest) and handed out again to a request they fit.
+// Smaller blocks go to malloc.  Installed once, never removed; a block
+// malloc'ed before (unknown here) is passed to free / realloc unchanged.
+class BlockCache {
+ public:
+  static constexpr size_t kBig = size_t(1) << 20, kHuge = size_t(2) << 20;
+  static constexpr size_t kCached = 6;
+
+  void* get(size_t n, bool zero) {
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      size_t best = free_.size();
+      for (size_t k = 0; k < free_.size(); ++k)  // the smallest that fits, not more than 2x too big
+        if (free_[k].cap >= n && free_[k].cap <= 2 * n + kHuge && (best == free_.size() || free_[k].cap < free_[best].cap))
+          best = k;
+      if (best < free_.size()) {
+        const Block b = free_[best];
+        free_.erase(free_.begin() + best);
+        live_[b.p] = b.cap;
+        if (zero) std::memset(b.p, 0, n);
+        return b.p;
+      }
+    }
+    const size_t cap = (n + kHuge - 1) / kHuge * kHuge;
+    void* p = mmap(nullptr, cap, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) return nullptr;
+    madvise(p, cap, MADV_HUGEPAGE);  // fresh pages are zero: calloc needs no memset
+    std::lock_guard<std::mutex> g(mu_);
+    live_[p] = cap;
+    return p;
+  }
+  // false: p is not a block of ours
+  bool put(void* p) {
+    std::lock_guard<std::mutex> g(mu_);
+    auto it = live_.find(p);
+    if (it == live_.end()) return false;
+    free_.push_back({p, it->second});
+    live_.erase(it);
+    if (free_.size() > kCached) {
+      auto small = std::min_element(free_.begin(), free_.end(), [](const Block& a, const Block& b) { return a.cap < b.cap; });
+      munmap(small->p, small->cap);
+      free_.erase(small);
+    }
+    return true;
+  }
+  // capacity of a live block of ours, 0 if p is not one
+  size_t capacity(void* p) {
+    std::lock_guard<std::mutex> g(mu_);
+    auto it = live_.find(p);
+    return it == live_.end() ? 0 : it->second;
+  }
+
+ private:
+  struct Block {
+    void* p;
+    size_t cap;
+  };
+  std::mutex mu_;
+  std::unordered_map<void*, size_t> live_;
+  std::vector<Block> free_;
+};
+BlockCache& blocks() {
+  static BlockCache* c = new BlockCache;  // never destroyed: SuiteSparse may free at exit
+  return *c;
+}
+void* ss_malloc(size_t n) { return n >= BlockCache::kBig ? blocks().get(n, false) : std::malloc(n); }
+void* ss_calloc(size_t k, size_t n) {
+  if (n && k > SIZE_MAX / n) return nullptr;
+  return k * n >= BlockCache::kBig ? blocks().get(k * n, true) : std::calloc(k, n);
+}
+void ss_free(void* p) {
+  if (p && !blocks().put(p)) std::free(p);
+}
+void* ss_realloc(void* p, size_t n) {
+  if (!p) return ss_malloc(n);
+  const size_t cap = blocks().capacity(p);
+  if (!cap && n < BlockCache::kBig) return std::realloc(p, n);
+  if (cap >= n) return p;
+  void* q = ss_malloc(n);
+  if (!q) return nullptr;  // p stays valid, as realloc's contract says
+  std::memcpy(q, p, std::min(n, cap ? cap : malloc_usable_size(p)));
+  ss_free(p);
+  return q;
+}
+void use_block_cache() {
+  static const bool once = [] {
+    SuiteSparse_config.malloc_func = ss_malloc;
+    SuiteSparse_config.calloc_func = ss_calloc;
+    SuiteSparse_config.realloc_func = ss_realloc;
+    SuiteSparse_config.free_func = ss_free;
+    return true;
+  }();
+  (void)once;
+}
+
 }  // namespace
+
+long LinearSolver::plain_regions() { return g_plain_regions.load(); }
 
 bool LinearSolver::default_serial_cholmod() {
   return omp().procs < CHOLMOD_OMP_NUM_THREADS;
@@ -91,7 +204,7 @@ struct LinearSolver::Impl {
   }
 };
 
-LinearSolver::LinearSolver() : m_(new Impl) {}
+LinearSolver::LinearSolver() : m_((use_block_cache(), new Impl)) {}
 LinearSolver::~LinearSolver() { delete m_; }
 
 void LinearSolver::set_pattern(int n, const int* Ap, const int* Ai) {
@@ -219,3 +332,15 @@ bool LinearSolver::solve(const double* b, double* x) {
 }
 
 }  // namespace fehost
+
+// OpenMP 4 entry point of a `#pragma omp parallel` region (see OmpSerial).
+extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
+  const auto& o = fehost::omp();
+  if (!o.parallel || (fehost::t_serial > 0 && (!o.num_threads || o.num_threads() == 1))) {
+    fehost::g_plain_regions.fetch_add(1, std::memory_order_relaxed);
+    fn(data);
+    return;
+  }
+  if (fehost::t_serial > 0) num_threads = 1;  // inside a caller's team: a serial nested region
+  o.parallel(fn, data, num_threads, flags);
+}

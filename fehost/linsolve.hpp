@@ -2,6 +2,7 @@
 // CHOLMOD (supernodal, symbolic analysis once per pattern) while the tangent
 // is symmetric positive definite; UMFPACK (symbolic analysis once per
 // pattern) when it is not symmetric or CHOLMOD finds it not positive definite.
+// SuiteSparse's blocks of 1 MiB and more are kept for reuse (linsolve.cpp).
 #pragma once
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ class LinearSolver {
   // Default: serial when the machine has fewer processors than that team.
   void set_serial_cholmod(bool on) { serial_ = on; }
   static bool default_serial_cholmod();
+  // OpenMP regions of serial CHOLMOD calls run as plain calls so far (all
+  // threads): > 0 shows that fehost's GOMP_parallel interposes libgomp's.
+  static long plain_regions();
 
   const std::string& why() const { return why_; }
   // "cholmod", "umfpack" or "cholmod+umfpack": what factor() used so far.
