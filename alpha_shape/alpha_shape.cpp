@@ -206,6 +206,17 @@ Result compute(const std::vector<Point>& pts, double alpha, double H) {
     used[a] = used[b] = 1;
   }
 
+  // CGAL reports an edge from the face at the lower address: the order above
+  // depends on the heap.  Sorted, the output depends on the particles alone.
+  const auto by_particles = [](const std::array<int, 2>& s, const std::array<int, 2>& t) {
+    const std::array<int, 3> ks = {std::min(s[0], s[1]), std::max(s[0], s[1]), s[0]};
+    const std::array<int, 3> kt = {std::min(t[0], t[1]), std::max(t[0], t[1]), t[0]};
+    return ks < kt;
+  };
+  std::sort(res.boundary.begin(), res.boundary.end(), by_particles);
+  std::sort(regular.begin(), regular.end(), by_particles);
+  std::sort(res.singular_edges.begin(), res.singular_edges.end());
+
   std::vector<char> dropped(pts.size(), 0);
   for (const auto& d : res.duplicates) dropped[d[0]] = 1;
   for (size_t i = 0; i < pts.size(); ++i)

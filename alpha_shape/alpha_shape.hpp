@@ -37,11 +37,12 @@ struct Result {
   std::vector<std::array<int, 3>> triangles;      // interior faces (circumradius < r), CCW
   std::vector<std::array<int, 2>> boundary;       // all boundary segments (regular and singular);
                                                   // regular ones oriented with the body on the left,
-                                                  // singular ones with the smaller index first
+                                                  // singular ones with the smaller index first;
+                                                  // sorted by (smaller, larger index)
   std::vector<std::vector<int>> loops;            // closed loops of the regular segments (outer CCW,
                                                   // holes CW); loop {a,b,c} means a->b->c->a.  A particle
                                                   // where two loops touch (pinch) appears in both.
-  std::vector<std::array<int, 2>> singular_edges; // boundary segments bounding no interior face
+  std::vector<std::array<int, 2>> singular_edges; // boundary segments bounding no interior face (sorted)
   std::vector<int> isolated;                      // particles on no boundary segment and no face
   std::vector<std::array<int, 2>> duplicates;     // (dropped i, kept j): particle i coincides with j
 };

@@ -297,6 +297,33 @@ TEST(AlphaShapeTopology, TwoSeparateBodies) {
   expect_matches_definition(p, 0.9, H);
 }
 
+// The output is a function of the particles, not of where the heap put CGAL's
+// faces (it reports an edge from the face at the lower address): segments in
+// (smaller, larger index) order, and the same after the heap was reshuffled.
+TEST(AlphaShapeTopology, OutputOrderDependsOnParticlesAlone) {
+  auto p = lattice(50, 30, 1.0, 0.05, 5);
+  for (int k = 0; k < 6; ++k) p.push_back({60.0 + k, 0});  // a chain: singular edges
+  p.push_back({60, 60});                                                         // and an isolated particle
+  const double H = alpha_shape::smallest_distance(p);
+  const Result a = alpha_shape::compute(p, 1.1, H);
+  std::vector<std::vector<double>> hold;  // reshuffle the heap: CGAL's next blocks land elsewhere
+  for (int k = 0; k < 200; ++k) hold.emplace_back(1 + (k * 7919) % 5000);
+  for (size_t k = 0; k < hold.size(); k += 2) hold[k] = {};
+  const Result b = alpha_shape::compute(p, 1.1, H);
+  const auto key = [](const std::array<int, 2>& s) {
+    return std::array<int, 3>{std::min(s[0], s[1]), std::max(s[0], s[1]), s[0]};
+  };
+  ASSERT_GT(a.boundary.size(), 100u);
+  ASSERT_FALSE(a.singular_edges.empty());
+  for (size_t k = 1; k < a.boundary.size(); ++k) ASSERT_LT(key(a.boundary[k - 1]), key(a.boundary[k]));
+  EXPECT_TRUE(std::is_sorted(a.singular_edges.begin(), a.singular_edges.end()));
+  EXPECT_EQ(a.boundary, b.boundary);
+  EXPECT_EQ(a.singular_edges, b.singular_edges);
+  EXPECT_EQ(a.loops, b.loops);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.isolated, b.isolated);
+}
+
 TEST(AlphaShapeTopology, SingularEdgeAndIsolatedParticleReported) {
   // A particle 1.6 H straight below a bottom-row particle: the segment (1.6 H
   // <= 2r = 1.8 H) has an empty circle but no interior face; one far away is
