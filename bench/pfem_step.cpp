@@ -27,7 +27,6 @@
 #include "fehost/deck.hpp"
 #include "pfem_driver/run.hpp"
 #include "pfem_driver/step.hpp"
-#include "triangle_wrap/triangle_wrap.hpp"
 
 using namespace pfem_driver;
 using clk = std::chrono::steady_clock;
@@ -126,14 +125,7 @@ int main(int argc, char** argv) {
       alpha_shape::Result shape = alpha_shape::compute(pts, c.alpha, p.H);
       t.alpha = since(t0);
       t0 = clk::now();
-      Mesh m;
-      m.shape = std::move(shape);
-      m.tri = triangle_wrap::mesh_particles(m.shape);  // as build_mesh does
-      m.meshed.assign(p.size(), 0);
-      for (auto& tr : m.tri)
-        for (int a : tr) m.meshed[a] = 1;
-      for (size_t i = 0; i < p.size(); ++i)
-        if (!m.meshed[i]) m.unmeshed.push_back((int)i);
+      Mesh m = mesh_of(std::move(shape), p.size());  // build_mesh = alpha shape + mesh_of
       t.mesh = since(t0);
 
       t0 = clk::now();

@@ -24,7 +24,7 @@ namespace pfem_driver {
 
 struct Mesh {
   alpha_shape::Result shape;                 // boundary segments, loops, singular edges, isolated
-  std::vector<std::array<int, 3>> tri;       // the FE mesh (particle indices, CCW)
+  std::vector<std::array<int, 3>> tri;       // the FE mesh (particle indices, CCW), by smallest index
   std::vector<char> meshed;                  // per particle: on at least one triangle
   std::vector<int> unmeshed;                 // particles on no triangle (isolated / singular only)
 };
@@ -32,6 +32,9 @@ struct Mesh {
 // Alpha shape with r = alpha * p.H (H of the undeformed set) and the mesh of
 // the particles inside the alpha boundary, mesh nodes = particles.
 Mesh build_mesh(const Particles& p, double alpha);
+// The mesh part of build_mesh, on a given alpha shape of n particles:
+// triangles ordered by their smallest particle index.
+Mesh mesh_of(alpha_shape::Result shape, size_t n);
 
 // Prescribed displacements of one PFEM step: per particle, bit 0 = u_x and
 // bit 1 = u_y prescribed, with values u.
