@@ -67,7 +67,8 @@ struct OmpSerial {
 // per 20k step).  UMFPACK's numeric workspace is the same.  So SuiteSparse's
 // blocks of kBig and more come from here: mapped in 2 MiB multiples with
 // transparent huge pages where the kernel offers them (madvise), kept after
-// free (the kCached largest) and handed out again to a request they fit.
+// free (the kCached largest; those smaller than a request none fits are
+// returned) and handed out again to a request they fit.
 // Smaller blocks go to malloc.  Installed once, never removed; a block
 // malloc'ed before (unknown here) is passed to free / realloc unchanged.
 class BlockCache {
@@ -89,6 +90,13 @@ class BlockCache {
         if (zero) std::memset(b.p, 0, n);
         return b.p;
       }
+      // a miss: the kept blocks smaller than n are left behind by a growing
+      // problem; return them rather than keep them beside the new one
+      for (size_t k = free_.size(); k-- > 0;)
+        if (free_[k].cap < n) {
+          munmap(free_[k].p, free_[k].cap);
+          free_.erase(free_.begin() + k);
+        }
     }
     const size_t cap = (n + kHuge - 1) / kHuge * kHuge;
     void* p = mmap(nullptr, cap, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
