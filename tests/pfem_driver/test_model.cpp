@@ -278,6 +278,47 @@ TEST(DriverLattice, FittedDogBoneOutlineSmoothAndHIsTheSpacing) {
   EXPECT_GE(xmax - xmin, 80 - 1e-9);
 }
 
+// The undeformed circumradii of a fitted dog bone.  A fanned triangle (base h,
+// height S h sqrt(3)/2) has R_fan(S) = h (1 + 3 S^2) / (4 sqrt(3) S); every
+// triangle stays within 2e-3 h of R_fan at its largest vertex spread S (the
+// mid-gauge dip tilts the rows: 1.2e-3 measured), the parallel midsection is
+// equilateral to 1 %, and the largest is R_fan(S_grip).  That is
+// the least any smooth outline with H = h allows where S > 1.139 (README,
+// tensile: a row ending inside costs R >= 0.6395 H); up to S = 1.139, i.e.
+// grips 1.139 x the mid-gauge width, R <= 0.62 H everywhere (every angle in
+// [53.7, 72.5] deg).
+TEST(DriverLattice, FittedDogBoneCircumradiusIsTheFansLeast) {
+  auto R_fan = [](double S) { return (1 + 3 * S * S) / (4 * std::sqrt(3.0) * S); };
+  for (double grip : {10.5, 9.5}) {  // S_grip = 1.212 and 1.097 (mid-gauge 8.75 x 0.99)
+    std::string text = fitted_text();
+    text.replace(text.find("grip_width = 10.5"), 17, "grip_width = " + std::to_string(grip));
+    Case c = parse_case_string(text, "fit.case");
+    Particles p = make_particles(c);
+    ASSERT_NEAR(p.H, 1.0, 1e-12);
+    const double hmin = 8.75 / 2 * 0.99, S_grip = grip / 2 / hmin;
+    Mesh m = build_mesh(p, c.alpha);
+    double Rmax = 0, Rpar = 0;
+    for (auto& t : m.tri) {
+      const Eigen::Vector2d &a = p.X[t[0]], &b = p.X[t[1]], &d = p.X[t[2]];
+      const double A = 0.5 * std::abs((b - a).x() * (d - a).y() - (b - a).y() * (d - a).x());
+      const double R = (b - d).norm() * (a - d).norm() * (a - b).norm() / (4 * A) / p.H;
+      double S = 0;
+      for (int i : t) S = std::max(S, tensile_half_width(c.geometry, p.X[i].x()) / hmin);
+      EXPECT_LE(R, R_fan(S) + 2e-3) << "S " << S << " at " << ((a + b + d) / 3).transpose();
+      Rmax = std::max(Rmax, R);
+      if (std::abs((a + b + d).x() / 3 - 40) < 10) Rpar = std::max(Rpar, R);  // parallel midsection
+    }
+    // parallel midsection: equilateral to the 1 % dip (beside it the rows are 1 % further
+    // apart, R_fan(1.0101) = 0.5802 H) and its tilt
+    EXPECT_LE(Rpar, 1 / std::sqrt(3.0) * 1.01) << grip;
+    EXPECT_NEAR(Rmax, R_fan(S_grip), 2e-3) << grip;
+    if (S_grip <= 1.139) {
+      EXPECT_LE(Rmax, 0.62) << grip;
+    }
+    RecordProperty("largest_circumradius_grip_" + std::to_string(grip), std::to_string(Rmax));
+  }
+}
+
 // The case reader: outline values, imperfection only with a fitted outline, and a
 // grip too wide for the fan at this alpha, each with the key named.
 TEST(DriverLattice, FittedDogBoneCaseErrors) {
@@ -320,5 +361,14 @@ TEST(DriverLattice, ShippedTensileCasesAreFittedAndSmooth) {
     Mesh m = build_mesh(p, c.alpha);
     EXPECT_EQ(m.shape.loops.size(), 1u) << a;
     EXPECT_TRUE(m.unmeshed.empty()) << a;
+    // the largest undeformed circumradius: the fan's at the grips, S = 1.20 (0.640 H)
+    double Rmax = 0;
+    for (auto& t : m.tri) {
+      const Eigen::Vector2d &u = p.X[t[0]], &v = p.X[t[1]], &w = p.X[t[2]];
+      const double A = 0.5 * std::abs((v - u).x() * (w - u).y() - (v - u).y() * (w - u).x());
+      Rmax = std::max(Rmax, (v - w).norm() * (u - w).norm() * (u - v).norm() / (4 * A) / p.H);
+    }
+    const double S = c.geometry.grip_width / (c.geometry.width * (1 - c.geometry.imperfection));
+    EXPECT_NEAR(Rmax, (1 + 3 * S * S) / (4 * std::sqrt(3.0) * S), 2e-3) << a;
   }
 }
