@@ -54,7 +54,9 @@ void identity_history(double rec[PFEM_NHIST]);
 //     no particle comes closer than h to another where the fan tilts the rows
 //     (the specimen grows by a few hundredths of h per fillet): H = h exactly.
 //     Grips (held / driven) are the columns whose lattice abscissa
-//     L/2 + k h/2 lies within grip_length of an end.
+//     L/2 + k h/2 lies within grip_length of an end.  The largest undeformed
+//     circumradius is the fan's at the grips, h (1 + 3 S^2) / (4 sqrt(3) S);
+//     no smooth outline with H = h does better for S > 1.139 (README, tensile).
 Particles make_particles(const Case& c);
 
 // Nominal half-width of the tensile dog bone at x (undeformed, lattice abscissa):
