@@ -4,7 +4,10 @@
 // patterns, CHOLMOD and UMFPACK, serial regions as plain calls.
 #include <gtest/gtest.h>
 
+#include <SuiteSparse_config.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include "fehost/linsolve.hpp"
@@ -77,6 +80,10 @@ TEST(FehostLinsolve, BigBlocksReusedAcrossPatterns) {
     }
   }
   EXPECT_EQ(s.used(), "cholmod");
+  // the allocator stays installed (CHOLMOD's start of a new solver must not reset it)
+  fehost::LinearSolver other;
+  EXPECT_NE(reinterpret_cast<void*>(SuiteSparse_config.malloc_func), reinterpret_cast<void*>(&std::malloc));
+  EXPECT_NE(reinterpret_cast<void*>(SuiteSparse_config.free_func), reinterpret_cast<void*>(&std::free));
   // CHOLMOD's supernodal factorisation opens OpenMP regions; serial, they ran
   // as plain calls through fehost's GOMP_parallel, not libgomp's
   EXPECT_GT(fehost::LinearSolver::plain_regions(), regions0);
