@@ -84,7 +84,8 @@ struct RunResult {
   double time = 0;              // ttim at the end (last converged time)
   double prop = 0;              // proportional load factor at that time
   std::string linear_solver;    // "cholmod", "umfpack" or "cholmod+umfpack"
-  long neq = 0, nnz = 0;        // free equations, stored non-zeros of the tangent (both triangles)
+  long neq = 0, nnz = 0;        // free equations, stored non-zeros of the tangent (upper triangle;
+                                // both once an element matrix was unsymmetric)
   double factor_nnz = 0, factor_flops = 0;  // CHOLMOD: non-zeros of L, flops per factorisation
   Timing timing;
   std::vector<std::string> files;  // outputs written

@@ -190,6 +190,10 @@ struct LinearSolver::Impl {
   bool chol_ok = true;   // false once the tangent was not SPD: stay on UMFPACK
   bool use_chol = false; // what the last factor() used
   bool ever_chol = false, ever_umf = false;
+  bool upper_only = false;
+  // UMFPACK on an upper-only pattern: both triangles, entry k from Ax[from[k]]
+  std::vector<int> fp, fi, from;
+  std::vector<double> fx;
   // UMFPACK
   void* sym = nullptr;
   void* num = nullptr;
@@ -215,8 +219,10 @@ struct LinearSolver::Impl {
 LinearSolver::LinearSolver() : m_((use_block_cache(), new Impl)) {}
 LinearSolver::~LinearSolver() { delete m_; }
 
-void LinearSolver::set_pattern(int n, const int* Ap, const int* Ai) {
+void LinearSolver::set_pattern(int n, const int* Ap, const int* Ai, bool upper_only) {
   m_->clear();
+  m_->upper_only = upper_only;
+  m_->fp.clear(), m_->fi.clear(), m_->from.clear(), m_->fx.clear();
   m_->n = n;
   m_->Ap = Ap;
   m_->Ai = Ai;
@@ -233,6 +239,31 @@ void LinearSolver::set_pattern(int n, const int* Ap, const int* Ai) {
   m_->A.dtype = CHOLMOD_DOUBLE;
   m_->A.sorted = 1;
   m_->A.packed = 1;
+}
+
+// Both triangles of the upper-only pattern, rows sorted, for UMFPACK.
+void LinearSolver::mirror_pattern() {
+  Impl& s = *m_;
+  std::vector<int> cnt(s.n + 1, 0);
+  for (int c = 0; c < s.n; ++c)
+    for (int k = s.Ap[c]; k < s.Ap[c + 1]; ++k) {
+      ++cnt[c + 1];
+      if (s.Ai[k] != c) ++cnt[s.Ai[k] + 1];  // (c, r) mirrored into column r
+    }
+  for (int c = 0; c < s.n; ++c) cnt[c + 1] += cnt[c];
+  s.fp = cnt;
+  s.fi.resize(cnt[s.n]);
+  s.from.resize(cnt[s.n]);
+  s.fx.resize(cnt[s.n]);
+  // columns in increasing order: column j gets its own rows (<= j, sorted)
+  // when j comes, the mirrored rows (> j) afterwards in increasing order
+  std::vector<int> next(cnt.begin(), cnt.end() - 1);
+  for (int j = 0; j < s.n; ++j)
+    for (int k = s.Ap[j]; k < s.Ap[j + 1]; ++k) {
+      const int i = s.Ai[k];  // (i, j), i <= j
+      s.fi[next[j]] = i, s.from[next[j]++] = k;
+      if (i != j) s.fi[next[i]] = j, s.from[next[i]++] = k;
+    }
 }
 
 std::string LinearSolver::used() const {
@@ -288,8 +319,19 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
   }
   s.use_chol = false;
   s.ever_umf = true;
+  const int *Ap = s.Ap, *Ai = s.Ai;
+  if (s.upper_only) {
+    if (!symmetric) {
+      why_ = "an unsymmetric matrix on an upper-triangle pattern";
+      return false;
+    }
+    if (s.fp.empty()) mirror_pattern();
+    for (size_t k = 0; k < s.from.size(); ++k) s.fx[k] = Ax[s.from[k]];
+    Ap = s.fp.data(), Ai = s.fi.data(), Ax = s.fx.data();
+    s.Ax = Ax;
+  }
   if (!s.sym) {
-    int st = umfpack_di_symbolic(s.n, s.n, s.Ap, s.Ai, Ax, &s.sym, s.control, s.info);
+    int st = umfpack_di_symbolic(s.n, s.n, Ap, Ai, Ax, &s.sym, s.control, s.info);
     if (st != UMFPACK_OK) {
       why_ = "UMFPACK symbolic analysis failed (status " + std::to_string(st) + ")";
       s.sym = nullptr;
@@ -297,7 +339,7 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
     }
   }
   if (s.num) umfpack_di_free_numeric(&s.num);
-  int st = umfpack_di_numeric(s.Ap, s.Ai, Ax, s.sym, &s.num, s.control, s.info);
+  int st = umfpack_di_numeric(Ap, Ai, Ax, s.sym, &s.num, s.control, s.info);
   if (st == UMFPACK_WARNING_singular_matrix) {
     why_ = "the tangent matrix is singular (missing BOUNdary conditions: rigid-body motion?)";
     return false;
@@ -331,7 +373,9 @@ bool LinearSolver::solve(const double* b, double* x) {
     cholmod_free_dense(&X, &s.cc);
     return true;
   }
-  int st = umfpack_di_solve(UMFPACK_A, s.Ap, s.Ai, s.Ax, x, b, s.num, s.control, s.info);
+  const bool mirrored = s.upper_only;
+  int st = umfpack_di_solve(UMFPACK_A, mirrored ? s.fp.data() : s.Ap, mirrored ? s.fi.data() : s.Ai, s.Ax, x, b,
+                            s.num, s.control, s.info);
   if (st != UMFPACK_OK) {
     why_ = "UMFPACK solve failed (status " + std::to_string(st) + ")";
     return false;

@@ -16,9 +16,11 @@ class LinearSolver {
   LinearSolver(const LinearSolver&) = delete;
   LinearSolver& operator=(const LinearSolver&) = delete;
 
-  // Full (both triangles) CSC pattern, rows sorted in each column.  The arrays
-  // must stay alive and keep their addresses until the next set_pattern.
-  void set_pattern(int n, const int* Ap, const int* Ai);
+  // CSC pattern, rows sorted in each column: both triangles, or with
+  // upper_only the rows <= column (a symmetric matrix: factor() with
+  // symmetric = true only).  The arrays must stay alive and keep their
+  // addresses until the next set_pattern.
+  void set_pattern(int n, const int* Ap, const int* Ai, bool upper_only = false);
 
   // Factorise the values Ax (on the pattern).  symmetric: every element
   // matrix was symmetric.  false with why() on a singular matrix.
@@ -42,6 +44,7 @@ class LinearSolver {
   double factor_flops() const { return flops_; }
 
  private:
+  void mirror_pattern();
   struct Impl;
   Impl* m_;
   std::string why_;

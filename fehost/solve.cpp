@@ -147,7 +147,7 @@ class Host {
   double ttim_ = 0, tn_ = 0, dt_ = 0, prop_ = 0;
   bool unaccepted_ = false;
 
-  // sparse tangent (free dofs, full CSC) and element scatter map
+  // sparse tangent (free dofs, CSC: upper triangle unless full_) and element scatter map
   std::vector<int> Ap_, Ai_;
   std::vector<double> Ax_;
   std::vector<int> scat_;  // numel * nst * nst, -1 where not free-free
@@ -412,7 +412,7 @@ class Host {
     target_.assign((size_t)ndf_ * numnp_, 0.0);
   }
 
-  // Node graph -> full CSC pattern of the free dofs; rows sorted because
+  // Node graph -> CSC pattern of the free dofs; rows sorted because
   // equations are numbered node by node.  Then each element's scatter map.
   // Flat arrays (no vector per node): the pattern is rebuilt for every PFEM step.
   void setup_pattern() {
@@ -450,20 +450,23 @@ class Host {
         if (eq0[n] < 0) eq0[n] = r;
         ++nfree[n];
       }
+    // rows r <= c only (the upper triangle, all CHOLMOD reads) unless full_
+    // (an unsymmetric element: UMFPACK needs both triangles)
+    const auto kept = [&](int r, int c) { return r >= 0 && (full_ || r <= c); };
     Ap_.assign(neq_ + 1, 0);
-    long nnz = 0;
-    for (int n = 0; n < numnp_; ++n) {
-      if (!nfree[n]) continue;
-      int col = 0;
-      for (int k = 0; k < nlen[n]; ++k) col += nfree[adj[noff[n] + k]];
+    for (int n = 0; n < numnp_; ++n)
       for (int i = 0; i < ndf_; ++i) {
         const int c = eq_[(size_t)ndf_ * n + i];
         if (c < 0) continue;
-        nnz += col;
-        Ap_[c + 1] = (int)nnz;
+        int col = 0;
+        for (int k = 0; k < nlen[n]; ++k) {
+          const int m = adj[noff[n] + k];
+          for (int j = 0; j < ndf_; ++j) col += kept(eq_[(size_t)ndf_ * m + j], c);
+        }
+        Ap_[c + 1] = col;
       }
-    }
-    Ai_.resize(nnz);
+    for (int c = 0; c < neq_; ++c) Ap_[c + 1] += Ap_[c];
+    Ai_.resize(Ap_[neq_]);
     for (int n = 0; n < numnp_; ++n)
       for (int i = 0; i < ndf_; ++i) {
         const int c = eq_[(size_t)ndf_ * n + i];
@@ -473,7 +476,7 @@ class Host {
           const int m = adj[noff[n] + k];
           for (int j = 0; j < ndf_; ++j) {
             const int r = eq_[(size_t)ndf_ * m + j];
-            if (r >= 0) *out++ = r;
+            if (kept(r, c)) *out++ = r;
           }
         }
       }
@@ -498,12 +501,12 @@ class Host {
             if (m < 0 || !nfree[m]) continue;
             int pos = (int)(std::lower_bound(cb, ce, eq0[m]) - Ai_.data());
             for (int j = 0; j < ndf_; ++j)
-              if (eq_[(size_t)ndf_ * m + j] >= 0) sc[j + ndf_ * bn + nst_ * cj] = pos++;
+              if (kept(eq_[(size_t)ndf_ * m + j], c)) sc[j + ndf_ * bn + nst_ * cj] = pos++;
           }
         }
       }
     }
-    lin_.set_pattern(neq_, Ap_.data(), Ai_.data());
+    lin_.set_pattern(neq_, Ap_.data(), Ai_.data(), !full_);
     R_.assign(neq_, 0.0);
     sol_.assign(neq_, 0.0);
     Rall_.assign((size_t)ndf_ * numnp_, 0.0);
@@ -615,10 +618,18 @@ class Host {
           }
       }
     }
+    if (tang && !sym_ && !full_) {  // the lower triangle is needed: once per solve
+      full_ = true;
+      const std::vector<double> sol = sol_;  // a line search may still need the last solution
+      setup_pattern();
+      sol_ = sol;
+      return assemble(isw, bc_correction);
+    }
     fscale_ = std::sqrt(fs);
     evaluated_ = true;
     return 0;
   }
+  bool full_ = false;  // the pattern holds both triangles (else the upper one)
   bool evaluated_ = false;  // the last element pass was at the current u
   // Ax_, R_ and Rall_ are an isw 3 pass at the current u (the line search's
   // accepted s = 1): the next TANG of this Newton loop uses them

@@ -38,6 +38,19 @@ Csc grid(int m, double s, double shift) {
   return A;
 }
 
+// The rows <= column of A (what CHOLMOD reads).
+Csc upper(const Csc& A) {
+  Csc U;
+  U.n = A.n;
+  U.p.push_back(0);
+  for (int c = 0; c < A.n; ++c) {
+    for (int k = A.p[c]; k < A.p[c + 1]; ++k)
+      if (A.i[k] <= c) U.i.push_back(A.i[k]), U.x.push_back(A.x[k]);
+    U.p.push_back((int)U.i.size());
+  }
+  return U;
+}
+
 double residual(const Csc& A, const std::vector<double>& x, const std::vector<double>& b) {
   std::vector<double> r(b);
   for (int c = 0; c < A.n; ++c)
@@ -121,4 +134,33 @@ TEST(FehostLinsolve, PlainRegionsAndTeamAgree) {
   }
   EXPECT_EQ(x[0], x[1]);
   EXPECT_LT(residual(A, x[1], b), 1e-12);
+}
+
+// An upper-triangle pattern: CHOLMOD reads it as it is; UMFPACK (negative
+// definite) gets both triangles mirrored from it.  The same solutions as on the
+// full pattern.
+TEST(FehostLinsolve, UpperTrianglePatternForBothSolvers) {
+  for (double sign : {1.0, -1.0}) {
+    const Csc A = grid(60, sign, 0.01);
+    const Csc U = upper(A);
+    ASSERT_LT(U.i.size(), A.i.size());
+    const std::vector<double> b = rhs(A.n);
+    std::vector<double> xf(A.n), xu(A.n);
+    fehost::LinearSolver full, up;
+    full.set_pattern(A.n, A.p.data(), A.i.data());
+    up.set_pattern(U.n, U.p.data(), U.i.data(), true);
+    for (int rep = 0; rep < 2; ++rep) {  // the mirrored values are refreshed by each factor()
+      ASSERT_TRUE(full.factor(A.x.data(), true)) << full.why();
+      ASSERT_TRUE(up.factor(U.x.data(), true)) << up.why();
+      ASSERT_TRUE(full.solve(b.data(), xf.data()));
+      ASSERT_TRUE(up.solve(b.data(), xu.data()));
+      EXPECT_EQ(up.used(), full.used());
+      EXPECT_EQ(up.used(), sign > 0 ? "cholmod" : "umfpack");
+      EXPECT_LT(residual(A, xu, b), 1e-12);
+      for (int k = 0; k < A.n; ++k) EXPECT_NEAR(xu[k], xf[k], 1e-12 * std::fabs(xf[k]) + 1e-300);
+    }
+    // an unsymmetric matrix has no upper-only form: refused with a reason
+    EXPECT_FALSE(up.factor(U.x.data(), false));
+    EXPECT_FALSE(up.why().empty());
+  }
 }
