@@ -1,5 +1,7 @@
 // Lattice, boundary-condition groups, tool placement, VTU/PVD writer.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <sys/stat.h>
 
 #include <cmath>
@@ -102,6 +104,19 @@ TEST(DriverLattice, EquilateralSpacingAndH) {
   double expect = 0;  // each pair of rows: a strip of width 3 - h/2 (zig-zag ends)
   expect = (rows - 1) * (0.1 * std::sqrt(3.0) / 2) * (3.0 - 0.05);
   EXPECT_NEAR(area, expect, 1e-9);
+  // elements come by their smallest particle (what the element loops' memory
+  // order relies on), and they are the alpha shape's interior triangles
+  for (size_t e = 1; e < m.tri.size(); ++e) {
+    const auto& a = m.tri[e - 1];
+    const auto& b = m.tri[e];
+    ASSERT_LE(std::min({a[0], a[1], a[2]}), std::min({b[0], b[1], b[2]})) << "element " << e;
+  }
+  auto canon = [](std::vector<std::array<int, 3>> t) {
+    for (auto& x : t) std::rotate(x.begin(), std::min_element(x.begin(), x.end()), x.end());
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  EXPECT_EQ(canon(m.tri), canon(m.shape.triangles));
 }
 
 TEST(DriverLattice, CuttingGroups) {
