@@ -80,9 +80,10 @@ class BlockCache {
     {
       std::lock_guard<std::mutex> g(mu_);
       size_t best = free_.size();
-      for (size_t k = 0; k < free_.size(); ++k)  // the smallest that fits, not more than 2x too big
-        if (free_[k].cap >= n && free_[k].cap <= 2 * n + kHuge && (best == free_.size() || free_[k].cap < free_[best].cap))
-          best = k;
+      for (size_t k = 0; k < free_.size(); ++k) {  // the smallest that fits, not more than 2x too big
+        const size_t c = free_[k].cap;
+        if (c >= n && c <= 2 * n + kHuge && (best == free_.size() || c < free_[best].cap)) best = k;
+      }
       if (best < free_.size()) {
         const Block b = free_[best];
         free_.erase(free_.begin() + best);
@@ -114,7 +115,8 @@ class BlockCache {
     free_.push_back({p, it->second});
     live_.erase(it);
     if (free_.size() > kCached) {
-      auto small = std::min_element(free_.begin(), free_.end(), [](const Block& a, const Block& b) { return a.cap < b.cap; });
+      auto small = std::min_element(free_.begin(), free_.end(),
+                                    [](const Block& a, const Block& b) { return a.cap < b.cap; });
       munmap(small->p, small->cap);
       free_.erase(small);
     }
