@@ -53,6 +53,16 @@
           type(c_ptr), value          :: se, sg
         end function pfem_t3_j2
 
+        integer(c_int) function pfem_t3_j2_feap(mp,xe,ue,h1,h3,h2,
+     &      ctan1,want_s,ndf,nst,s,p) bind(C, name='pfem_t3_j2_feap')
+          import :: c_int, c_double
+          real(c_double), intent(in)    :: mp(5), xe(6), ue(6), h1(6)
+          real(c_double), intent(in)    :: h3(5)
+          real(c_double), intent(inout) :: h2(6), s(*), p(*)
+          real(c_double), value         :: ctan1
+          integer(c_int), value         :: want_s, ndf, nst
+        end function pfem_t3_j2_feap
+
         subroutine pfem_t3_gp_history(nodal,gp)
      &      bind(C, name='pfem_t3_gp_history')
           import :: c_double
@@ -80,11 +90,11 @@
 
       logical       dinput, errc
       external      dinput
-      integer       a, b, i, k, ii, jj, ierc
+      integer       a, i, ierc
       integer*8     kk
       real (kind=8) td(5), xe(6), ue(6), gpn(11), gp(11), pe(6)
       real (kind=8) nodal(33), q(nproj), w(3), pq(3*nproj), area
-      real (kind=8), target :: se(36), sg(4)
+      real (kind=8), target :: sg(4)
       character(kind=c_char) msg(160)
       character*160 line
 
@@ -173,8 +183,21 @@
           hr(nh3+i) = gp(1+i)
         end do
 
-      elseif(isw.eq.3 .or. isw.eq.4 .or. isw.eq.6
-     &                .or. isw.eq.8) then
+      elseif(isw.eq.3 .or. isw.eq.6) then
+
+!       Eqs. (14)-(25) on the element from F_old (nh3), Fp_n and psi_n
+!       (nh1): p, s (isw 3) in FEAP's dof order, Fp and psi at t_n+1 to
+!       nh2 (on failure the t_n state); elmt/t3.cpp, pfem_t3_j2_feap
+        if(isw.eq.3) then
+          ierc = pfem_t3_j2_feap(d,xe,ue,hr(nh1),hr(nh3),hr(nh2),
+     &                           ctan(1),1,ndf,nst,s,p)
+        else
+          ierc = pfem_t3_j2_feap(d,xe,ue,hr(nh1),hr(nh3),hr(nh2),
+     &                           ctan(1),0,ndf,nst,s,p)
+        endif
+        if(ierc.ne.0) call pfem01_err(ierc,isw)
+
+      elseif(isw.eq.4 .or. isw.eq.8) then
 
 !       Gauss-point state at t_n: F_old (nh3), Fp_n and psi_n (nh1)
         do i = 0,4
@@ -183,43 +206,10 @@
         do i = 0,5
           gpn(6+i) = hr(nh1+i)
         end do
-
-        if(isw.eq.3) then
-          ierc = pfem_t3_j2(d,xe,ue,gpn,gp,c_loc(se),pe,c_loc(sg))
-        else
-          ierc = pfem_t3_j2(d,xe,ue,gpn,gp,c_null_ptr,pe,c_loc(sg))
-        endif
+        ierc = pfem_t3_j2(d,xe,ue,gpn,gp,c_null_ptr,pe,c_loc(sg))
         if(ierc.ne.0) call pfem01_err(ierc,isw)
 
-        if(isw.eq.3 .or. isw.eq.6) then
-
-!         Scatter into FEAP's dof order (node a, dof i -> ndf*(a-1)+i)
-          do a = 1,3
-            do i = 1,2
-              p(ndf*(a-1)+i) = p(ndf*(a-1)+i) + pe(2*(a-1)+i)
-            end do
-          end do
-          if(isw.eq.3) then
-            do b = 1,3
-              do k = 1,2
-                do a = 1,3
-                  do i = 1,2
-                    ii = ndf*(a-1) + i
-                    jj = ndf*(b-1) + k
-                    s(ii,jj) = s(ii,jj)
-     &                       + ctan(1)*se(2*(a-1)+i + 6*(2*(b-1)+k-1))
-                  end do
-                end do
-              end do
-            end do
-          endif
-
-!         History at t_n+1 (on failure gp is the t_n state)
-          do i = 0,5
-            hr(nh2+i) = gp(6+i)
-          end do
-
-        elseif(isw.eq.4) then
+        if(isw.eq.4) then
 
           mct = mct - 1
           if(mct.le.0) then

@@ -86,6 +86,17 @@ int pfem_t3_j2(const pfem_j2_params *mp, const double xl[6], const double ul[6],
                const double gp_n[PFEM_NHIST], double gp[PFEM_NHIST], double s[36],
                double p[6], double sig[4]);
 
+/* USER 1's work at isw 3 (want_s) and 6 on one element, in FEAP's terms:
+ * the one implementation behind elmt/elmt01.f and fehost's parallel element
+ * passes.  h1 = the element's nh1 block (Fp_n, psi_n: record words 5..10),
+ * h3 = its nh3 block (F_old: words 0..4), h2 = its nh2 block (out: Fp, psi
+ * at t_{n+1}; on error Fp_n, psi_n); xe, ue as pfem_t3_j2.  Adds -f_int to
+ * p(ndf*(a-1)+i) and, when want_s, ctan1 * K to s(nst, nst) (column-major,
+ * the same dof order).  Returns pfem_t3_j2's code. */
+int pfem_t3_j2_feap(const pfem_j2_params *mp, const double xe[6], const double ue[6], const double *h1,
+                    const double *h3, double *h2, double ctan1, int want_s, int ndf, int nst, double *s,
+                    double *p);
+
 /* Lumped L2 projection contributions of one T3, eqs. (26)-(30):
  *  w[a]          = int N_a dv                  (lumped M_aa, eq. 30)
  *  P[c + nq*a]   = int N_a q_c dv              (eq. 28)

@@ -161,6 +161,25 @@ int pfem_t3_j2(const pfem_j2_params* mp, const double xl[6], const double ul[6],
 
 // Eqs. (28), (30) with the one-point rule: int N_a f dv = f a / 3 for the
 // Gauss-point value f.  Degenerate or inverted elements contribute nothing.
+int pfem_t3_j2_feap(const pfem_j2_params* mp, const double xe[6], const double ue[6], const double* h1,
+                    const double* h3, double* h2, double ctan1, int want_s, int ndf, int nst, double* s,
+                    double* p) {
+  double gpn[PFEM_NHIST], gp[PFEM_NHIST], se[36], pe[6];
+  for (int i = 0; i < 5; ++i) gpn[i] = h3[i];
+  for (int i = 0; i < 6; ++i) gpn[5 + i] = h1[i];
+  const int err = pfem_t3_j2(mp, xe, ue, gpn, gp, want_s ? se : nullptr, pe, nullptr);
+  for (int a = 0; a < 3; ++a)
+    for (int i = 0; i < 2; ++i) p[ndf * a + i] += pe[2 * a + i];
+  if (want_s)
+    for (int b = 0; b < 3; ++b)
+      for (int k = 0; k < 2; ++k)
+        for (int a = 0; a < 3; ++a)
+          for (int i = 0; i < 2; ++i)
+            s[(ndf * a + i) + (size_t)nst * (ndf * b + k)] += ctan1 * se[(2 * a + i) + 6 * (2 * b + k)];
+  for (int i = 0; i < 6; ++i) h2[i] = gp[5 + i];
+  return err;
+}
+
 void pfem_t3_project(const double xl[6], const double ul[6], int nq, const double q[],
                      double w[3], double P[]) {
   Vec2 x[3];
