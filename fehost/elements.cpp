@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "elmt/pfem_elmt.h"
+
 extern "C" {
 #ifdef FEHOST_HAVE_ELMT02
 void elmt02_(double*, double*, double*, int*, double*, double*, double*, int*, int*, int*, int*);
@@ -17,6 +19,21 @@ void elmt02_(double*, double*, double*, int*, double*, double*, double*, int*, i
 namespace fehost {
 
 namespace {
+
+#ifdef FEHOST_HAVE_ELMT01
+// USER 1 (elmt/elmt01.f): its gather, then pfem_t3_j2_feap as the shim calls it.
+int native01(const double* d, const double* ul, const double* xl, const double* h1, const double* h3, double* h2,
+             double ctan1, int isw, int ndf, int ndm, int nen, double* s, double* p) {
+  double xe[6], ue[6];
+  for (int a = 0; a < 3; ++a)
+    for (int i = 0; i < 2; ++i) {
+      xe[2 * a + i] = xl[i + ndm * a];
+      ue[2 * a + i] = ul[i + ndf * a];
+    }
+  return pfem_t3_j2_feap(reinterpret_cast<const pfem_j2_params*>(d), xe, ue, h1, h3, h2, ctan1, isw == 3, ndf,
+                         ndf * nen, s, p);
+}
+#endif
 feap_elmt_fn builtin(int n) {
   switch (n) {
 #ifdef FEHOST_HAVE_ELMT01
@@ -76,6 +93,14 @@ feap_elmt_fn ElementLibrary::get(int n) const {
   for (auto it = libs_.rbegin(); it != libs_.rend(); ++it)
     if (it->second[n]) return it->second[n];
   return builtin(n);
+}
+
+native_elmt_fn ElementLibrary::native(int n) const {
+  if (origin(n) != "built-in") return nullptr;
+#ifdef FEHOST_HAVE_ELMT01
+  if (n == 1) return &native01;
+#endif
+  return nullptr;
 }
 
 std::string ElementLibrary::origin(int n) const {

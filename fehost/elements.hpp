@@ -10,6 +10,14 @@
 
 namespace fehost {
 
+// An element's isw 3 (s and p) or 6 (p) without FEAP's commons: d, ul
+// (ndf x nen x 7), xl (ndm x nen), s (nst x nst), p (nst) as in the FEAP call,
+// the element's history blocks h1 = nh1, h3 = nh3 (in) and h2 = nh2 (out),
+// ctan1 = ctan(1).  Adds to s and p; returns 0 or the element's error code.
+using native_elmt_fn = int (*)(const double* d, const double* ul, const double* xl, const double* h1,
+                               const double* h3, double* h2, double ctan1, int isw, int ndf, int ndm, int nen,
+                               double* s, double* p);
+
 class ElementLibrary {
  public:
   ElementLibrary() = default;
@@ -24,6 +32,9 @@ class ElementLibrary {
   feap_elmt_fn get(int n) const;
   // Where USER n came from ("built-in" or the library path).
   std::string origin(int n) const;
+  // The reentrant form of USER n's isw 3 / 6, when USER n is a built-in that
+  // has one (else nullptr): safe on several threads at once.
+  native_elmt_fn native(int n) const;
 
  private:
   std::vector<void*> handles_;

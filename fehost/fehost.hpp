@@ -46,6 +46,13 @@ struct RunOptions {
   // heap top) for reuse instead of returning them to the kernel (mallopt,
   // process-wide): later solves in the process do not page-fault afresh
   bool keep_freed_memory = true;
+  // Element passes (isw 3, 6) on several threads for built-in elements with a
+  // reentrant kernel (USER 1), on meshes of 2 048 such elements and more:
+  // threads in all, the caller included (0: one per processor, at most 4).
+  // The result does not depend on the number; native_elements = false calls
+  // every element through FEAP's protocol on the caller, in element order.
+  int threads = 0;
+  bool native_elements = true;
 };
 
 // Wall-clock seconds and counts, summed over the run (for benchmarks).
@@ -87,6 +94,7 @@ struct RunResult {
   long neq = 0, nnz = 0;        // free equations, stored non-zeros of the tangent (upper triangle;
                                 // both once an element matrix was unsymmetric)
   double factor_nnz = 0, factor_flops = 0;  // CHOLMOD: non-zeros of L, flops per factorisation
+  int element_chunks = 0, element_threads = 1;  // element passes in chunks (0: in element order)
   Timing timing;
   std::vector<std::string> files;  // outputs written
 };

@@ -5,11 +5,13 @@
 #include <malloc.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
@@ -18,6 +20,7 @@
 #include "fehost/fehost.hpp"
 #include "fehost/linsolve.hpp"
 #include "fehost/output.hpp"
+#include "fehost/team.hpp"
 
 extern "C" {
 void fehost_open_null_(int* iu);
@@ -96,6 +99,7 @@ class Host {
       if (opt_.cholmod_serial >= 0) lin_.set_serial_cholmod(opt_.cholmod_serial > 0);
       setup_pattern();
       check_elements();
+      setup_chunks();
     }
     set_time(0.0, 0.0);
     line_search_ = opt_.line_search;
@@ -159,6 +163,22 @@ class Host {
   // element buffers
   std::vector<double> ul_, xl_, tl_, s_, p_;
   std::vector<int> ixl_;
+
+  // Element passes in chunks (isw 3, 6): the elements of materials with a
+  // reentrant kernel, in 8-32 runs of consecutive elements; the even chunks
+  // at once, then the odd ones, the chunks of one phase touching disjoint
+  // nodes (checked), so that no two threads add to the same entry and every
+  // entry gets its terms in an order fixed by the mesh alone, whatever the
+  // number of threads.  The other elements follow through FEAP's protocol on
+  // the caller.
+  static constexpr int kMaxChunks = 32, kMinChunked = 2048;
+  std::vector<native_elmt_fn> native_;  // per material
+  std::vector<int> chunk_;              // chunk bounds (chunks + 1); empty: no chunks
+  struct Scratch {
+    std::vector<double> ul, xl, s, p, duc;
+  };
+  std::vector<Scratch> scratch_;        // per thread
+  std::unique_ptr<Team> team_;
 
   // Newton state
   int iter_ = 0;
@@ -235,20 +255,22 @@ class Host {
     }
   }
 
-  void gather(int e) {
+  // FEAP's ul (u, u - u_n, the last iterate's du) and xl of element e
+  void gather(int e) { gather(e, ul_.data(), xl_.data()); }
+  void gather(int e, double* ul, double* xl) const {
     const int* ix = &dk_.ix[(size_t)nen_ * e];
-    std::fill(ul_.begin(), ul_.end(), 0.0);
-    std::fill(xl_.begin(), xl_.end(), 0.0);
+    std::fill(ul, ul + (size_t)ndf_ * nen_ * 7, 0.0);
+    std::fill(xl, xl + (size_t)ndm_ * nen_, 0.0);
     const size_t slot = (size_t)ndf_ * nen_;
     for (int a = 0; a < nen_; ++a) {
       const int n = ix[a];
       if (n <= 0) continue;
-      for (int i = 0; i < ndm_; ++i) xl_[i + ndm_ * a] = dk_.x[(size_t)ndm_ * (n - 1) + i];
+      for (int i = 0; i < ndm_; ++i) xl[i + ndm_ * a] = dk_.x[(size_t)ndm_ * (n - 1) + i];
       for (int i = 0; i < ndf_; ++i) {
         const size_t g = (size_t)ndf_ * (n - 1) + i;
-        ul_[i + ndf_ * a] = u_[g];
-        ul_[slot + i + ndf_ * a] = u_[g] - un_[g];
-        ul_[2 * slot + i + ndf_ * a] = du_iter_[g];
+        ul[i + ndf_ * a] = u_[g];
+        ul[slot + i + ndf_ * a] = u_[g] - un_[g];
+        ul[2 * slot + i + ndf_ * a] = du_iter_[g];
       }
     }
   }
@@ -392,6 +414,51 @@ class Host {
                         "): inverted or degenerate?");
     }
     pfemer_.ierr = 0;
+  }
+
+  void setup_chunks() {
+    native_.assign(dk_.nummat, nullptr);
+    chunk_.clear();
+    if (!opt_.native_elements) return;
+    for (int m = 0; m < dk_.nummat; ++m)
+      if (dk_.mats[m].defined) native_[m] = lib_.native(dk_.mats[m].user);
+    long count = 0;
+    for (int e = 0; e < numel_; ++e) count += native_[dk_.mat[e] - 1] != nullptr;
+    if (count < kMinChunked) return;
+    // as many chunks as keep each phase's node ranges apart (32, 16 or 8):
+    // more chunks balance the threads' work (plastic elements cost more)
+    for (int k = kMaxChunks; k >= 8 && chunk_.empty(); k /= 2) {
+      std::vector<int> bound(k + 1), lo(k, numnp_), hi(k, -1);
+      for (int c = 0; c <= k; ++c) bound[c] = (int)((long)numel_ * c / k);
+      for (int c = 0; c < k; ++c)
+        for (int e = bound[c]; e < bound[c + 1]; ++e) {
+          if (!native_[dk_.mat[e] - 1]) continue;
+          for (int a = 0; a < nen_; ++a) {
+            const int n = dk_.ix[(size_t)nen_ * e + a] - 1;
+            if (n < 0) continue;
+            lo[c] = std::min(lo[c], n);
+            hi[c] = std::max(hi[c], n);
+          }
+        }
+      bool apart = true;
+      for (int c = 0; c < k && apart; ++c)
+        for (int d = c + 2; d < k && apart; d += 2) apart = hi[c] < lo[d] || hi[d] < lo[c];
+      if (apart) chunk_ = bound;
+    }
+    if (chunk_.empty()) return;  // node ranges overlap: one pass in element order
+    int n = opt_.threads > 0 ? opt_.threads : (int)std::thread::hardware_concurrency();
+    n = std::max(1, std::min(n, 4));
+    scratch_.assign(n, Scratch{});
+    for (auto& w : scratch_) {
+      w.ul.assign((size_t)ndf_ * nen_ * 7, 0.0);
+      w.xl.assign((size_t)ndm_ * nen_, 0.0);
+      w.s.assign((size_t)nst_ * nst_, 0.0);
+      w.p.assign(nst_, 0.0);
+      w.duc.assign(nst_, 0.0);
+    }
+    if (n > 1) team_ = std::make_unique<Team>(n);
+    res_.element_chunks = (int)chunk_.size() - 1;
+    res_.element_threads = n;
   }
 
   void setup_dofs() {
@@ -549,73 +616,24 @@ class Host {
     sym_ = true;
     double fs = 0;
     pfemer_.ierr = 0;
+    const bool chunked = !chunk_.empty() && (isw == 3 || isw == 6);
+    if (chunked) {
+      const int ierr = assemble_chunks(isw, bc_correction, fs);
+      if (ierr) return ierr;
+    }
     std::vector<double> duc(nst_);
     for (int e = 0; e < numel_; ++e) {
+      if (chunked && native_[dk_.mat[e] - 1]) continue;
       const int ierr = call(e, isw);
       if (ierr) {
         fail_el_ = pfemer_.ierel;
         fail_code_ = ierr;
         return ierr;
       }
-      const int* ix = &dk_.ix[(size_t)nen_ * e];
-      bool any_duc = false;
-      for (int a = 0; a < nen_; ++a)
-        for (int i = 0; i < ndf_; ++i) {
-          const int li = i + ndf_ * a;
-          duc[li] = 0;
-          if (ix[a] <= 0) continue;
-          const size_t g = (size_t)ndf_ * (ix[a] - 1) + i;
-          const double pv = p_[li];
-          if (!std::isfinite(pv)) {
-            fail_el_ = e + 1;
-            fail_code_ = -1;
-            return -1;
-          }
-          Rall_[g] += pv;
-          fs += pv * pv;
-          if (eq_[g] >= 0) {
-            R_[eq_[g]] += pv;
-          } else if (bc_correction) {
-            duc[li] = target_[g] - u_[g];
-            any_duc = any_duc || duc[li] != 0.0;
-          }
-        }
-      if (!tang && !(bc_correction && any_duc)) continue;
-      const double* s = s_.data();
-      if (tang) {
-        double smax = 0;
-        for (int k = 0; k < nst_ * nst_; ++k) smax = std::max(smax, std::fabs(s[k]));
-        if (!std::isfinite(smax)) {
-          fail_el_ = e + 1;
-          fail_code_ = -1;
-          return -1;
-        }
-        if (sym_) {
-          const double tol = 1e-10 * smax;
-          for (int j = 0; j < nst_ && sym_; ++j)
-            for (int i = 0; i < j; ++i)
-              if (std::fabs(s[i + nst_ * j] - s[j + nst_ * i]) > tol) {
-                sym_ = false;
-                break;
-              }
-        }
-        const int* sc = &scat_[(size_t)nst_ * nst_ * e];
-        for (int k = 0; k < nst_ * nst_; ++k)
-          if (sc[k] >= 0) Ax_[sc[k]] += s[k];
-      }
-      if (bc_correction && any_duc) {
-        // needs the element stiffness: isw 6 passes have none, so they are
-        // never called with bc_correction
-        for (int a = 0; a < nen_; ++a)
-          for (int i = 0; i < ndf_; ++i) {
-            if (ix[a] <= 0) continue;
-            const int r = eq_[(size_t)ndf_ * (ix[a] - 1) + i];
-            if (r < 0) continue;
-            const int li = i + ndf_ * a;
-            double acc = 0;
-            for (int lj = 0; lj < nst_; ++lj) acc += s[li + nst_ * lj] * duc[lj];
-            R_[r] -= acc;
-          }
+      if (add_element(e, s_.data(), p_.data(), tang, bc_correction, fs, sym_, duc.data())) {
+        fail_el_ = e + 1;
+        fail_code_ = -1;
+        return -1;
       }
     }
     if (tang && !sym_ && !full_) {  // the lower triangle is needed: once per solve
@@ -627,6 +645,119 @@ class Host {
     }
     fscale_ = std::sqrt(fs);
     evaluated_ = true;
+    return 0;
+  }
+
+  // The chunks of assemble(): returns 0 or the code of the failed element of
+  // lowest number (fail_el_, fail_code_).
+  int assemble_chunks(int isw, bool bc_correction, double& fs) {
+    struct Part {
+      double fs = 0;
+      bool sym = true;
+      int fail_el = 0, fail_code = 0;
+      long calls = 0;
+    };
+    const int nchunks = (int)chunk_.size() - 1;
+    std::vector<Part> part(nchunks);
+    const bool tang = isw == 3;
+    const double ctan1 = eltran_.ctan[0];
+    auto chunk = [&](int c, Scratch& w) {
+      Part r;  // on this thread's stack: the parts of two threads share cache lines
+      for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
+        const int m = dk_.mat[e] - 1;
+        if (!native_[m]) continue;
+        gather(e, w.ul.data(), w.xl.data());
+        if (tang) std::fill(w.s.begin(), w.s.end(), 0.0);
+        std::fill(w.p.begin(), w.p.end(), 0.0);
+        double* h1 = heap_.data() + hoff_[e];
+        const int err = native_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], h1 + nh1_[m],
+                                   ctan1, isw, ndf_, ndm_, nen_, w.s.data(), w.p.data());
+        ++r.calls;
+        if (!err && !add_element(e, w.s.data(), w.p.data(), tang, bc_correction, r.fs, r.sym, w.duc.data())) continue;
+        if (!r.fail_el) r.fail_el = e + 1, r.fail_code = err ? err : -1;
+      }
+      part[c] = r;
+    };
+    for (int phase = 0; phase < 2; ++phase) {
+      std::atomic<int> next{phase};  // the phase's chunks phase, phase + 2, ..., first come first served
+      const auto job = [&](int t) {
+        for (int c; (c = next.fetch_add(2)) < nchunks;) chunk(c, scratch_[t]);
+      };
+      if (team_)
+        team_->run(job);
+      else
+        job(0);
+    }
+    int first = 0, code = 0;
+    for (const Part& r : part) {
+      fs += r.fs;
+      sym_ = sym_ && r.sym;
+      res_.timing.element_calls += r.calls;
+      if (r.fail_el && (!first || r.fail_el < first)) first = r.fail_el, code = r.fail_code;
+    }
+    if (!first) return 0;
+    fail_el_ = first;
+    fail_code_ = code;
+    return code;
+  }
+
+  // One element's s (nst x nst) and p into R_, Rall_, Ax_ (isw 3), with the
+  // prescribed dofs' correction -s (target - u) (bc_correction); fs and sym
+  // collect the pass's sum of p^2 and symmetry.  duc: nst doubles of scratch.
+  // Returns non-zero on a non-finite entry.
+  int add_element(int e, const double* s, const double* p, bool tang, bool bc_correction, double& fs, bool& sym,
+                  double* duc) {
+    const int* ix = &dk_.ix[(size_t)nen_ * e];
+    bool any_duc = false;
+    for (int a = 0; a < nen_; ++a)
+      for (int i = 0; i < ndf_; ++i) {
+        const int li = i + ndf_ * a;
+        duc[li] = 0;
+        if (ix[a] <= 0) continue;
+        const size_t g = (size_t)ndf_ * (ix[a] - 1) + i;
+        const double pv = p[li];
+        if (!std::isfinite(pv)) return -1;
+        Rall_[g] += pv;
+        fs += pv * pv;
+        if (eq_[g] >= 0) {
+          R_[eq_[g]] += pv;
+        } else if (bc_correction) {
+          duc[li] = target_[g] - u_[g];
+          any_duc = any_duc || duc[li] != 0.0;
+        }
+      }
+    if (!tang && !(bc_correction && any_duc)) return 0;
+    if (tang) {
+      double smax = 0;
+      for (int k = 0; k < nst_ * nst_; ++k) smax = std::max(smax, std::fabs(s[k]));
+      if (!std::isfinite(smax)) return -1;
+      if (sym) {
+        const double tol = 1e-10 * smax;
+        for (int j = 0; j < nst_ && sym; ++j)
+          for (int i = 0; i < j; ++i)
+            if (std::fabs(s[i + nst_ * j] - s[j + nst_ * i]) > tol) {
+              sym = false;
+              break;
+            }
+      }
+      const int* sc = &scat_[(size_t)nst_ * nst_ * e];
+      for (int k = 0; k < nst_ * nst_; ++k)
+        if (sc[k] >= 0) Ax_[sc[k]] += s[k];
+    }
+    if (bc_correction && any_duc) {
+      // needs the element stiffness: isw 6 passes have none, so they are
+      // never called with bc_correction
+      for (int a = 0; a < nen_; ++a)
+        for (int i = 0; i < ndf_; ++i) {
+          if (ix[a] <= 0) continue;
+          const int r = eq_[(size_t)ndf_ * (ix[a] - 1) + i];
+          if (r < 0) continue;
+          const int li = i + ndf_ * a;
+          double acc = 0;
+          for (int lj = 0; lj < nst_; ++lj) acc += s[li + nst_ * lj] * duc[lj];
+          R_[r] -= acc;
+        }
+    }
     return 0;
   }
   bool full_ = false;  // the pattern holds both triangles (else the upper one)

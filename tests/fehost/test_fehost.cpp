@@ -513,6 +513,70 @@ TEST(FehostSolver, CholmodSerialAndTeamAgree) {
   EXPECT_LE((a.u - c.u).cwiseAbs().maxCoeff(), 1e-12 * a.u.cwiseAbs().maxCoeff());
 }
 
+// Element passes in chunks on several threads (USER 1, 2 400 elements): the
+// same iterates bit for bit whatever the number of threads, and the same as
+// FEAP's protocol in element order to rounding.
+TEST(FehostElementPasses, ThreadsGiveIdenticalIteratesAndAgreeWithTheProtocol) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(40, 30, 4.0, 3.0, 0.3);
+  DeckSpec s;
+  tension_bcs(b, 0.03, s, true);
+  s.batch = time_loop(2, 0.5, 25, "    LINE,,0.8\n");
+  s.after = kRamp;
+  const fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "threads.inp");
+  fehost::RunOptions o = quiet_opts(false);
+  fehost::RunResult r[4];
+  for (int t = 1; t <= 3; ++t) {
+    o.threads = t;
+    r[t] = fehost::solve(d, o);
+    ASSERT_TRUE(r[t].ok) << r[t].message;
+    EXPECT_GT(r[t].element_chunks, 0) << "the chunked passes were not used";
+    EXPECT_EQ(r[t].element_threads, t);
+  }
+  o.native_elements = false;
+  r[0] = fehost::solve(d, o);
+  ASSERT_TRUE(r[0].ok) << r[0].message;
+  EXPECT_EQ(r[0].element_chunks, 0);
+  const double umax = r[0].u.cwiseAbs().maxCoeff();
+  ASSERT_GT(r[0].nodal.cwiseAbs().maxCoeff(), 0);
+  for (int t = 2; t <= 3; ++t) {
+    EXPECT_TRUE(r[t].u == r[1].u) << t << " threads";
+    EXPECT_TRUE(r[t].reaction == r[1].reaction) << t << " threads";
+    EXPECT_TRUE(r[t].nodal == r[1].nodal) << t << " threads";
+    EXPECT_EQ(r[t].newton_iterations, r[1].newton_iterations);
+  }
+  EXPECT_EQ(r[1].newton_iterations, r[0].newton_iterations);
+  EXPECT_LE((r[1].u - r[0].u).cwiseAbs().maxCoeff(), 1e-12 * umax);
+  EXPECT_LE((r[1].nodal - r[0].nodal).cwiseAbs().maxCoeff(), 1e-9 * r[0].nodal.cwiseAbs().maxCoeff());
+  EXPECT_EQ(r[1].timing.element_calls, r[0].timing.element_calls);
+}
+
+// A node pulled through its neighbours (30 cells, so that every back-tracked
+// update still inverts elements) makes the passes fail: the chunked passes
+// report the failed element of lowest number, as the protocol's
+// element-order pass does.
+TEST(FehostElementPasses, ElementFailureNamesTheLowestElementAsInElementOrder) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(40, 30, 4.0, 3.0, 0.0);
+  DeckSpec s;
+  const std::string pulled = std::to_string(b.node(20, 15));
+  s.boun = "  1, 1, 1, 1\n  " + std::to_string(b.node(b.nx, 0)) + ", 0, 1, 1\n  " + pulled + ", 0, 1, 1\n";
+  s.disp = "  " + pulled + ", 0, 0, 3.0\n";
+  s.batch = time_loop(1, 1.0, 12);
+  s.after = kRamp;
+  const fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "pull.inp");
+  fehost::RunOptions o = quiet_opts(false);
+  o.max_cutbacks = 0;
+  o.threads = 2;
+  const fehost::RunResult a = fehost::solve(d, o);
+  o.native_elements = false;
+  const fehost::RunResult c = fehost::solve(d, o);
+  EXPECT_GT(a.element_chunks, 0);
+  EXPECT_FALSE(a.ok);
+  EXPECT_NE(a.message.find("inverted element"), std::string::npos) << a.message;
+  EXPECT_EQ(a.message, c.message);
+}
+
 // ---------------------------------------------------------------- history
 
 // nh2 is written from nh1 at every call and copied to nh1 only on TIME (FEAP's
