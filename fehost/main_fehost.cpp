@@ -1,7 +1,8 @@
-// fehost — run a FEAP input deck:  fehost DECK [--out DIR] [--elements LIB.so]... [--quiet]
+// fehost — run a FEAP input deck:  fehost DECK [--out DIR] [--elements LIB.so]... [--quiet] [--threads N]
 // Exit codes: 0 converged, 1 stopped (cutbacks exhausted; last converged state
 // written), 2 deck error (nothing written), 3 usage or I/O error.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -11,11 +12,12 @@
 namespace {
 void usage(FILE* f) {
   std::fprintf(f,
-               "usage: fehost DECK [--out DIR] [--elements LIB.so] [--quiet]\n"
+               "usage: fehost DECK [--out DIR] [--elements LIB.so] [--quiet] [--threads N]\n"
                "  DECK            FEAP input deck (see fehost/README.md)\n"
                "  --out DIR       write the outputs into DIR (default: next to DECK)\n"
                "  --elements LIB  load FEAP user elements elmtNN_ from a shared library (repeatable)\n"
-               "  --quiet         no Newton log\n");
+               "  --quiet         no Newton log\n"
+               "  --threads N     threads of the built-in elements' passes (default: one per processor, at most 4)\n");
 }
 }  // namespace
 
@@ -30,6 +32,14 @@ int main(int argc, char** argv) {
       opt.element_libs.push_back(argv[++i]);
     } else if (a == "--quiet") {
       opt.quiet = true;
+    } else if (a == "--threads" && i + 1 < argc) {
+      char* end = nullptr;
+      const long n = std::strtol(argv[++i], &end, 10);
+      if (end == argv[i] || *end || n < 1 || n > 64) {
+        std::fprintf(stderr, "fehost: --threads expects a whole number from 1 to 64, got '%s'\n", argv[i]);
+        return 3;
+      }
+      opt.threads = (int)n;
     } else if (a == "-h" || a == "--help") {
       usage(stdout);
       return 0;

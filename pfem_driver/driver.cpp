@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -231,7 +232,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     if (keep_deck) write_file_atomic(out + "/" + dname, fehost::format_deck(deck));
     const double t_deck = secs(t1);
     const auto t2 = clock::now();
-    fehost::RunResult r = solve_deck(deck);
+    fehost::RunResult r = solve_deck(deck, hooks.threads);
     const double t_solve = secs(t2);
     if (hooks.on_solved) hooks.on_solved(step + 1, deck, r);
     if (!r.ok) {
@@ -344,12 +345,21 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
 int run_main(int argc, char** argv) {
   std::string casefile, out;
   bool noprog = false;
+  RunHooks hooks;
+  const char* use = "usage: pfem run CASE [--out DIR] [--no-progress] [--threads N]\n";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
     else if (!std::strcmp(argv[i], "--no-progress")) noprog = true;
-    else if (argv[i][0] == '-') {
-      std::fprintf(stderr, "pfem run: unknown option %s\nusage: pfem run CASE [--out DIR] [--no-progress]\n",
-                   argv[i]);
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
+      char* end = nullptr;
+      const long n = std::strtol(argv[++i], &end, 10);
+      if (end == argv[i] || *end || n < 1 || n > 64) {
+        std::fprintf(stderr, "pfem run: --threads expects a whole number from 1 to 64, got '%s'\n", argv[i]);
+        return 2;
+      }
+      hooks.threads = (int)n;
+    } else if (argv[i][0] == '-') {
+      std::fprintf(stderr, "pfem run: unknown option %s\n%s", argv[i], use);
       return 2;
     } else if (casefile.empty()) casefile = argv[i];
     else {
@@ -358,7 +368,7 @@ int run_main(int argc, char** argv) {
     }
   }
   if (casefile.empty()) {
-    std::fprintf(stderr, "usage: pfem run CASE [--out DIR] [--no-progress]\n");
+    std::fprintf(stderr, "%s", use);
     return 2;
   }
   Case c;
@@ -375,7 +385,7 @@ int run_main(int argc, char** argv) {
       if (s > 0) make_dir(out.substr(0, s));
   }
   try {
-    RunSummary S = run_case(c, out, {});
+    RunSummary S = run_case(c, out, hooks);
     std::fprintf(S.exit_code ? stderr : stdout, "%s\n", S.message.c_str());
     if (S.exit_code == 0) std::printf("outputs in %s (run.pvd, forces.csv, log.txt)\n", out.c_str());
     return S.exit_code;

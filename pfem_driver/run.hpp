@@ -36,6 +36,8 @@ struct RunHooks {
   // called after each converged step, before the particle update: the step
   // number, the particles at the step start, the step's mesh and the result
   std::function<void(int, const Particles&, const Mesh&, const fehost::RunResult&)> on_step;
+  // threads of fehost's element passes (0: one per processor, at most 4)
+  int threads = 0;
 };
 
 // Run a parsed case into folder `out` (created).  Never exits the process.

@@ -298,10 +298,11 @@ std::string write_deck(const Case& c, const Particles& p, const Mesh& m, const B
   return fehost::format_deck(build_deck(c, p, m, bc, spec, "step.inp"));
 }
 
-fehost::RunResult solve_deck(const fehost::Deck& d) {
+fehost::RunResult solve_deck(const fehost::Deck& d, int threads) {
   fehost::RunOptions opt;
   opt.write_outputs = false;
   opt.quiet = true;
+  opt.threads = threads;
   fehost::RunResult r;
   if (d.numel <= 0) {  // as the parser of its text would say (the body has no triangle left)
     r.ok = false;

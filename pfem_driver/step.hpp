@@ -80,7 +80,8 @@ fehost::Deck build_deck(const Case& c, const Particles& p, const Mesh& m, const 
 std::string write_deck(const Case& c, const Particles& p, const Mesh& m, const Bc& bc, const DeckSpec& spec);
 
 // Solve in-process.  Never throws for a solver failure or a rejected deck (ok = false).
-fehost::RunResult solve_deck(const fehost::Deck& d);
+// threads: fehost::RunOptions::threads (0: one per processor, at most 4).
+fehost::RunResult solve_deck(const fehost::Deck& d, int threads = 0);
 
 // Particle update after a converged solve: x += u for every particle (held
 // ones have u = 0); nodal history and output fields from the projection for
