@@ -902,7 +902,12 @@ TEST(FehostCli, ExitCodesAndNoPartialOutput) {
     }
     const std::string dir = tmpdir("good");
     std::string out;
-    const int rc = run_cli(repo_file("inputs/fehost/patch_linear.inp") + " --out " + dir + so, &out);
+    for (const char* bad : {"0", "two", "2x"}) {  // --threads: a usage error, nothing written
+      EXPECT_EQ(run_cli(repo_file("inputs/fehost/patch_linear.inp") + " --threads " + bad + " --out " + dir, &out), 3);
+      EXPECT_NE(out.find("--threads expects a whole number"), std::string::npos) << out;
+      EXPECT_EQ(count_files(dir), 0);
+    }
+    const int rc = run_cli(repo_file("inputs/fehost/patch_linear.inp") + " --threads 2 --out " + dir + so, &out);
     EXPECT_EQ(rc, 0) << out;
     EXPECT_NE(out.find("Residual norm"), std::string::npos) << out;
     EXPECT_TRUE(exists(dir + "/patch_linear_disp.csv"));
