@@ -55,6 +55,9 @@ struct RunOptions {
   bool native_elements = true;
 };
 
+// The N of a command line's --threads N: a whole number from 1 to 64, else 0.
+int parse_threads(const char* text);
+
 // Wall-clock seconds and counts, summed over the run (for benchmarks).
 struct Timing {
   double setup = 0;             // element setup (isw 1, 14), pattern, symbolic analysis

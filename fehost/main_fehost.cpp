@@ -33,13 +33,11 @@ int main(int argc, char** argv) {
     } else if (a == "--quiet") {
       opt.quiet = true;
     } else if (a == "--threads" && i + 1 < argc) {
-      char* end = nullptr;
-      const long n = std::strtol(argv[++i], &end, 10);
-      if (end == argv[i] || *end || n < 1 || n > 64) {
+      opt.threads = fehost::parse_threads(argv[++i]);
+      if (!opt.threads) {
         std::fprintf(stderr, "fehost: --threads expects a whole number from 1 to 64, got '%s'\n", argv[i]);
         return 3;
       }
-      opt.threads = (int)n;
     } else if (a == "-h" || a == "--help") {
       usage(stdout);
       return 0;

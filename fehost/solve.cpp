@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <memory>
@@ -1354,6 +1355,12 @@ class Host {
 };
 
 }  // namespace
+
+int parse_threads(const char* text) {
+  char* end = nullptr;
+  const long n = std::strtol(text, &end, 10);
+  return end != text && !*end && n >= 1 && n <= 64 ? (int)n : 0;
+}
 
 RunResult solve(const Deck& deck, const RunOptions& opt) {
   // glibc returns freed blocks above its (dynamic) mmap threshold to the

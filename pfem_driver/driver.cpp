@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -351,13 +350,11 @@ int run_main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
     else if (!std::strcmp(argv[i], "--no-progress")) noprog = true;
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
-      char* end = nullptr;
-      const long n = std::strtol(argv[++i], &end, 10);
-      if (end == argv[i] || *end || n < 1 || n > 64) {
+      hooks.threads = fehost::parse_threads(argv[++i]);
+      if (!hooks.threads) {
         std::fprintf(stderr, "pfem run: --threads expects a whole number from 1 to 64, got '%s'\n", argv[i]);
         return 2;
       }
-      hooks.threads = (int)n;
     } else if (argv[i][0] == '-') {
       std::fprintf(stderr, "pfem run: unknown option %s\n%s", argv[i], use);
       return 2;
