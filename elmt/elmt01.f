@@ -2,8 +2,8 @@
 !     T3, finite-strain J2 plasticity (Sabel et al. 2017, eqs. 13-30).
 !     Copy into FEAPpv's user/ folder and link the C++ core
 !     (libpfem_elmt, see elmt/README.md).  The element mathematics is
-!     the C ABI of elmt/pfem_elmt.h; this shim only moves data in
-!     FEAP's protocol.
+!     the C ABI of elmt/pfem_elmt.h (isw 3 / 6: pfem_t3_j2_feap); this
+!     shim only moves data in FEAP's protocol.
 !
 !     Material record (isw = 1, one dinput record): E nu sigma_iy k m
 !       stored in d(1..5); sigma_y = sigma_iy + k psi^m (eq. 22)
