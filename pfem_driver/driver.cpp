@@ -95,22 +95,6 @@ Forces measure_forces(const Case& c, const Particles& p_before, const Mesh& m, c
   return f;
 }
 
-double max_penetration(const Particles& p, const Mesh& m, const pfem_contact_params& tool) {
-  double pen = 0;
-  // a particle inside the tool is within its face length (+ edge radius) of the
-  // vertex, as contact_candidates assumes: the distance only for those
-  const double box = tool.face_length + tool.edge_radius;
-  for (size_t i = 0; i < p.size(); ++i) {
-    if (!m.meshed[i]) continue;
-    const double x[2] = {p.x[i].x(), p.x[i].y()};
-    if (std::abs(x[0] - tool.tip_x) > box || std::abs(x[1] - tool.tip_y) > box) continue;
-    double g = 0;
-    pfem_tool_distance(&tool, x, &g, nullptr, nullptr);
-    pen = std::max(pen, -g);
-  }
-  return pen;
-}
-
 pfem_contact_params contact_params(const Case& c, const Particles& p) {
   // automatic penalty eps = E: penetration ~ t_N / E ~ sigma_y h / E, about 1e-3 h
   return pfem_tool::contact_params(place_tool(c, p), c.tool.penalty > 0 ? c.tool.penalty : c.material.E);

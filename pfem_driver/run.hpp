@@ -49,8 +49,6 @@ pfem_contact_params contact_params(const Case& c, const Particles& p);
 // Are the held and the driven grips in one connected piece of the mesh?
 bool grips_connected(const Particles& p, const Mesh& m);
 
-// Largest penetration max(0, -g) of a meshed particle into the tool.
-double max_penetration(const Particles& p, const Mesh& m, const pfem_contact_params& tool);
 
 // Forces of a solved step (p: the particles at the step start).
 Forces measure_forces(const Case& c, const Particles& p, const Mesh& m, const fehost::RunResult& r,

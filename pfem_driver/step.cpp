@@ -155,22 +155,38 @@ Bc make_bc(const Case& c, const Particles& p, Mesh& m, double du, double s0, dou
   return bc;
 }
 
+namespace {
+// f(i, g) for every meshed particle i with its gap g to the tool
+// (pfem_tool_distance), skipping those farther than margin outside the
+// tool's extent around its vertex (face length, edge radius): cheap rejects
+template <class F>
+void near_tool(const Particles& p, const Mesh& m, const pfem_contact_params& tool, double margin, F f) {
+  const double box = tool.face_length + margin + tool.edge_radius;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!m.meshed[i]) continue;
+    const double x[2] = {p.x[i].x(), p.x[i].y()};
+    if (std::abs(x[0] - tool.tip_x) > box || std::abs(x[1] - tool.tip_y) > box) continue;
+    double g = 0;
+    pfem_tool_distance(&tool, x, &g, nullptr, nullptr);
+    f((int)i, g);
+  }
+}
+}  // namespace
+
 std::vector<int> contact_candidates(const Case& c, const Particles& p, const Mesh& m,
                                     const pfem_contact_params& tool, double du) {
   std::vector<int> out;
   const double reach = c.tool.candidate_distance + std::abs(du);
-  for (size_t i = 0; i < p.size(); ++i) {
-    if (!m.meshed[i]) continue;
-    double g = 0;
-    const double x[2] = {p.x[i].x(), p.x[i].y()};
-    // cheap reject: the tool lies within its face length of the vertex
-    if (std::abs(x[0] - tool.tip_x) > tool.face_length + reach + tool.edge_radius ||
-        std::abs(x[1] - tool.tip_y) > tool.face_length + reach + tool.edge_radius)
-      continue;
-    pfem_tool_distance(&tool, x, &g, nullptr, nullptr);
-    if (g < reach) out.push_back((int)i);
-  }
+  near_tool(p, m, tool, reach, [&](int i, double g) {
+    if (g < reach) out.push_back(i);
+  });
   return out;
+}
+
+double max_penetration(const Particles& p, const Mesh& m, const pfem_contact_params& tool) {
+  double pen = 0;  // a particle inside the tool is within the tool's extent
+  near_tool(p, m, tool, 0.0, [&](int, double g) { pen = std::max(pen, -g); });
+  return pen;
 }
 
 namespace {

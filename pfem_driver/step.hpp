@@ -61,6 +61,9 @@ Bc make_bc(const Case& c, const Particles& p, Mesh& m, double du, double s0, dou
 std::vector<int> contact_candidates(const Case& c, const Particles& p, const Mesh& m,
                                     const pfem_contact_params& tool, double du);
 
+// Largest penetration max(0, -g) of a meshed particle into the tool.
+double max_penetration(const Particles& p, const Mesh& m, const pfem_contact_params& tool);
+
 struct DeckSpec {
   int step = 0;
   double u0 = 0, du = 0;                      // drive before the step, and its increment
