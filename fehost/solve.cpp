@@ -1364,9 +1364,10 @@ int parse_threads(const char* text) {
 
 RunResult solve(const Deck& deck, const RunOptions& opt) {
   // glibc returns freed blocks above its (dynamic) mmap threshold to the
-  // kernel, so every solve of a PFEM run page-faults its pattern, scatter map
-  // and CHOLMOD factor in afresh (~10 us per page on this VM): keep blocks up
-  // to 32 MiB and the heap top (up to 512 MiB) for reuse, process-wide, once
+  // kernel, so every solve of a PFEM run page-faults its pattern and scatter
+  // map in afresh (~10 us per page on this VM; SuiteSparse's blocks have their
+  // own cache, linsolve.cpp): keep blocks up to 32 MiB and the heap top (up to
+  // 512 MiB) for reuse, process-wide, once
   static bool malloc_tuned = false;
   if (opt.keep_freed_memory && !malloc_tuned) {
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
