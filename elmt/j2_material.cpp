@@ -175,44 +175,47 @@ int j2_return_map(const pfem_j2_params &p, double mu, double f_tr, double psi_n,
   return return_map(p, mu, f_tr, psi_n, hardening(p, psi_n), dgamma, H, info);
 }
 
-int j2_update(const pfem_j2_params &p, const Mat3 &F, const Mat3 &Fp_n, double psi_n, Mat3 &tau,
-              Mat3 &Fp, double &psi, Mat4 *a, J2Info *info) {
+int j2_update_plane(const pfem_j2_params &p, const double F[5], const double Fp_n[5], double psi_n,
+                    double tau[4], double Fp[5], double &psi, double *a, J2Info *info) {
   if (info) *info = J2Info{};
   auto fail = [&](int code) {
-    tau.setZero();
-    if (Fp_n.allFinite()) Fp = Fp_n; else Fp.setIdentity();
+    for (int i = 0; i < 4; ++i) tau[i] = 0.0;
+    bool finite = true;
+    for (int i = 0; i < 5; ++i) finite = finite && std::isfinite(Fp_n[i]);
+    for (int i = 0; i < 5; ++i) Fp[i] = finite ? Fp_n[i] : (i == 1 || i == 2 ? 0.0 : 1.0);
     psi = (std::isfinite(psi_n) && psi_n >= 0.0) ? psi_n : 0.0;
-    if (a) a->setZero();
+    if (a)
+      for (int i = 0; i < 16; ++i) a[i] = 0.0;
     return code;
   };
   if (!params_ok(p)) return fail(PFEM_EPARAM);
-  if (!F.allFinite() || !Fp_n.allFinite() || !std::isfinite(psi_n) || psi_n < 0.0)
-    return fail(PFEM_EINVERTED);
-  if (!plane(F) || !plane(Fp_n)) return fail(PFEM_EPARAM);
+  bool finite = std::isfinite(psi_n);
+  for (int i = 0; i < 5; ++i) finite = finite && std::isfinite(F[i]) && std::isfinite(Fp_n[i]);
+  if (!finite || psi_n < 0.0) return fail(PFEM_EINVERTED);
 
   const double mu = p.E / (2.0 * (1.0 + p.nu));
   const double K = p.E / (3.0 * (1.0 - 2.0 * p.nu));
   const double lam = K - 2.0 * mu / 3.0;
+  const double F11 = F[0], F12 = F[1], F21 = F[2], F22 = F[3], F33 = F[4];
+  const double P11 = Fp_n[0], P12 = Fp_n[1], P21 = Fp_n[2], P22 = Fp_n[3], P33 = Fp_n[4];
 
   // --- step 1: Fe_tr = F Fp_n^{-1} (2x2 block and 33), be_tr = Fe_tr Fe_tr^T
-  const double J2 = F(0, 0) * F(1, 1) - F(0, 1) * F(1, 0);
-  const double J = J2 * F(2, 2);
-  const double dp2 = Fp_n(0, 0) * Fp_n(1, 1) - Fp_n(0, 1) * Fp_n(1, 0);
-  if (!(J2 > 0.0) || !(F(2, 2) > 0.0) || !(dp2 > 0.0) || !(Fp_n(2, 2) > 0.0))
-    return fail(PFEM_EINVERTED);
-  Eigen::Matrix2d Fpi;
-  Fpi << Fp_n(1, 1), -Fp_n(0, 1), -Fp_n(1, 0), Fp_n(0, 0);
-  Fpi /= dp2;
-  const Eigen::Matrix2d Fe = F.topLeftCorner<2, 2>() * Fpi;
-  const double fe33 = F(2, 2) / Fp_n(2, 2);
+  const double J2 = F11 * F22 - F12 * F21;
+  const double J = J2 * F33;
+  const double dp2 = P11 * P22 - P12 * P21;
+  if (!(J2 > 0.0) || !(F33 > 0.0) || !(dp2 > 0.0) || !(P33 > 0.0)) return fail(PFEM_EINVERTED);
+  const double i11 = P22 / dp2, i12 = -P12 / dp2, i21 = -P21 / dp2, i22 = P11 / dp2;  // Fp_n^{-1}
+  const double Fe11 = F11 * i11 + F12 * i21, Fe12 = F11 * i12 + F12 * i22;
+  const double Fe21 = F21 * i11 + F22 * i21, Fe22 = F21 * i12 + F22 * i22;
+  const double fe33 = F33 / P33;
   const double detFe = J2 / dp2;
-  const double b11 = Fe(0, 0) * Fe(0, 0) + Fe(0, 1) * Fe(0, 1);
-  const double b22 = Fe(1, 0) * Fe(1, 0) + Fe(1, 1) * Fe(1, 1);
-  const double b12 = Fe(0, 0) * Fe(1, 0) + Fe(0, 1) * Fe(1, 1);
+  const double b11 = Fe11 * Fe11 + Fe12 * Fe12;
+  const double b22 = Fe21 * Fe21 + Fe22 * Fe22;
+  const double b12 = Fe11 * Fe21 + Fe12 * Fe22;
   const double half = 0.5 * (b11 - b22);
   const double rad = std::sqrt(half * half + b12 * b12);
   const double bmax = 0.5 * (b11 + b22) + rad;
-  // eigenvector n_1 of the larger eigenvalue; n_2 = perp(n_1)
+  // closed-form 2x2 eigenproblem: eigenvector n_1 of the larger eigenvalue; n_2 = perp(n_1)
   double c = 1.0, s = 0.0;
   if (rad > 0.0) {
     double vx, vy;
@@ -222,7 +225,7 @@ int j2_update(const pfem_j2_params &p, const Mat3 &F, const Mat3 &Fp_n, double p
     s = vy * inv;
   }
 
-  // --- step 2: principal Hencky strains, b_1 b_2 = det(Fe)^2
+  // --- step 2: principal Hencky strains, eq. (19), b_1 b_2 = det(Fe)^2
   double e[3];
   e[0] = 0.5 * std::log(bmax);
   e[1] = std::log(detFe) - e[0];
@@ -234,7 +237,7 @@ int j2_update(const pfem_j2_params &p, const Mat3 &F, const Mat3 &Fp_n, double p
   for (int i = 0; i < 3; ++i) str[i] = 2.0 * mu * (e[i] - tr / 3.0);
   const double q_tr = std::sqrt(str[0] * str[0] + str[1] * str[1] + str[2] * str[2]);
 
-  // --- step 4: yield check
+  // --- step 4: yield check, eq. (22)
   const double hard_n = hardening(p, psi_n);
   const double sy_n = kSqrt23 * (p.sy + hard_n);
   const double f_tr = q_tr - sy_n;
@@ -253,36 +256,42 @@ int j2_update(const pfem_j2_params &p, const Mat3 &F, const Mat3 &Fp_n, double p
   for (int i = 0; i < 3; ++i) taup[i] = K * tr + beta * str[i];
 
   // --- step 6: Fp_{n+1} = exp(deps_p) Fp_n, eq. (23), deps_p in the intermediate frame
-  Fp = Fp_n;
+  for (int i = 0; i < 5; ++i) Fp[i] = Fp_n[i];
   if (dg > 0.0) {
     // N_1 = Fe^T n_1 / |.|, N_2 = perp(N_1)
-    double Nx = Fe(0, 0) * c + Fe(1, 0) * s, Ny = Fe(0, 1) * c + Fe(1, 1) * s;
+    double Nx = Fe11 * c + Fe21 * s, Ny = Fe12 * c + Fe22 * s;
     const double inv = 1.0 / std::sqrt(Nx * Nx + Ny * Ny);
     Nx *= inv;
     Ny *= inv;
     const double x1 = std::exp(dg * nbar[0]), x2 = std::exp(dg * nbar[1]);
     const double x3 = 1.0 / (x1 * x2);  // det exp(deps_p) = 1
-    Eigen::Matrix2d X;
-    X(0, 0) = x1 * Nx * Nx + x2 * Ny * Ny;
-    X(1, 1) = x1 * Ny * Ny + x2 * Nx * Nx;
-    X(0, 1) = X(1, 0) = (x1 - x2) * Nx * Ny;
-    Fp.topLeftCorner<2, 2>() = X * Fp_n.topLeftCorner<2, 2>();
-    Fp(2, 2) = x3 * Fp_n(2, 2);
+    const double X11 = x1 * Nx * Nx + x2 * Ny * Ny;
+    const double X22 = x1 * Ny * Ny + x2 * Nx * Nx;
+    const double X12 = (x1 - x2) * Nx * Ny;
+    Fp[0] = X11 * P11 + X12 * P21;
+    Fp[1] = X11 * P12 + X12 * P22;
+    Fp[2] = X12 * P11 + X22 * P21;
+    Fp[3] = X12 * P12 + X22 * P22;
+    Fp[4] = x3 * P33;
   }
 
   // --- step 7: spatial Kirchhoff stress
-  tau.setZero();
-  tau(0, 0) = taup[0] * c * c + taup[1] * s * s;
-  tau(1, 1) = taup[0] * s * s + taup[1] * c * c;
-  tau(0, 1) = tau(1, 0) = (taup[0] - taup[1]) * c * s;
-  tau(2, 2) = taup[2];
+  tau[0] = taup[0] * c * c + taup[1] * s * s;
+  tau[1] = taup[0] * s * s + taup[1] * c * c;
+  tau[2] = taup[2];
+  tau[3] = (taup[0] - taup[1]) * c * s;
   // stretches beyond ~1e150 overflow be (or exp(deps_p)): report, never NaN
-  if (!tau.allFinite() || !Fp.allFinite()) return fail(PFEM_EINVERTED);
+  bool ok = true;
+  for (int i = 0; i < 4; ++i) ok = ok && std::isfinite(tau[i]);
+  for (int i = 0; i < 5; ++i) ok = ok && std::isfinite(Fp[i]);
+  if (!ok) return fail(PFEM_EINVERTED);
 
   // --- step 8: consistent spatial tangent (in-plane components), in the 4-vector
   // notation of pair_index: P_A = n_A (x) n_A, M = n_1 (x) n_2, M' = n_2 (x) n_1,
   //   J a = sum_AB D_AB P_A P_B^T + mu beta (M + M') [h(d) M^T + h(-d) M'^T]
   //         - J sigma_il delta_jk,   d = e_1 - e_2.
+  // Not formed for a residual-only evaluation (a = null): the state update
+  // (steps 1-7) does not depend on it (HYPLAS's split of update and tangent).
   if (a) {
     double D00, D01, D11;
     if (dg > 0.0) {
@@ -306,22 +315,66 @@ int j2_update(const pfem_j2_params &p, const Mat3 &F, const Mat3 &Fp_n, double p
     }
     const double t12 = mu * beta * hd, t21 = mu * beta * hmd;
     // pair order 11, 21, 12, 22; n_1 = (c, s), n_2 = (-s, c)
-    const Eigen::Vector4d P1(c * c, s * c, c * s, s * s);
-    const Eigen::Vector4d P2(s * s, -c * s, -s * c, c * c);
-    const Eigen::Vector4d M(-c * s, -s * s, c * c, s * c);   // (n_1 (x) n_2)_ij = n1_i n2_j
-    const Eigen::Vector4d Mt(-s * c, c * c, -s * s, c * s);  // n2_i n1_j
-    Mat4 &A = *a;
-    A.noalias() = (D00 * P1 + D01 * P2) * P1.transpose();
-    A.noalias() += (D01 * P1 + D11 * P2) * P2.transpose();
-    const Eigen::Vector4d S = M + Mt;
-    A.noalias() += S * (t12 * M + t21 * Mt).transpose();
+    const double P1[4] = {c * c, s * c, c * s, s * s};
+    const double P2[4] = {s * s, -c * s, -s * c, c * c};
+    const double M[4] = {-c * s, -s * s, c * c, s * c};   // (n_1 (x) n_2)_ij = n1_i n2_j
+    const double Mt[4] = {-s * c, c * c, -s * s, c * s};  // n2_i n1_j
+    double v1[4], v2[4], S[4], T[4];
+    for (int i = 0; i < 4; ++i) {
+      v1[i] = D00 * P1[i] + D01 * P2[i];
+      v2[i] = D01 * P1[i] + D11 * P2[i];
+      S[i] = M[i] + Mt[i];
+      T[i] = t12 * M[i] + t21 * Mt[i];
+    }
+    // a is column-major: a[r + 4 c]
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) {
+        double v = v1[i] * P1[j];
+        v += v2[i] * P2[j];
+        v += S[i] * T[j];
+        a[i + 4 * j] = v;
+      }
     // - J sigma_il delta_jk = - tau_il delta_jk
+    const double t2[2][2] = {{tau[0], tau[3]}, {tau[3], tau[1]}};
     for (int l = 0; l < 2; ++l)
       for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j) A(pair_index(i, j), pair_index(j, l)) -= tau(i, l);
-    A *= 1.0 / J;
+        for (int j = 0; j < 2; ++j) a[pair_index(i, j) + 4 * pair_index(j, l)] -= t2[i][l];
+    const double iJ = 1.0 / J;
+    for (int i = 0; i < 16; ++i) a[i] *= iJ;
   }
   return 0;
+}
+
+int j2_update(const pfem_j2_params &p, const Mat3 &F, const Mat3 &Fp_n, double psi_n, Mat3 &tau,
+              Mat3 &Fp, double &psi, Mat4 *a, J2Info *info) {
+  if (info) *info = J2Info{};
+  auto fail = [&](int code) {
+    tau.setZero();
+    if (Fp_n.allFinite()) Fp = Fp_n; else Fp.setIdentity();
+    psi = (std::isfinite(psi_n) && psi_n >= 0.0) ? psi_n : 0.0;
+    if (a) a->setZero();
+    return code;
+  };
+  if (!params_ok(p)) return fail(PFEM_EPARAM);
+  if (!F.allFinite() || !Fp_n.allFinite() || !std::isfinite(psi_n) || psi_n < 0.0)
+    return fail(PFEM_EINVERTED);
+  if (!plane(F) || !plane(Fp_n)) return fail(PFEM_EPARAM);
+  const double f[5] = {F(0, 0), F(0, 1), F(1, 0), F(1, 1), F(2, 2)};
+  const double fpn[5] = {Fp_n(0, 0), Fp_n(0, 1), Fp_n(1, 0), Fp_n(1, 1), Fp_n(2, 2)};
+  double t[4], fp[5];
+  const int rc = j2_update_plane(p, f, fpn, psi_n, t, fp, psi, a ? a->data() : nullptr, info);
+  tau.setZero();
+  tau(0, 0) = t[0];
+  tau(1, 1) = t[1];
+  tau(2, 2) = t[2];
+  tau(0, 1) = tau(1, 0) = t[3];
+  Fp.setZero();
+  Fp(0, 0) = fp[0];
+  Fp(0, 1) = fp[1];
+  Fp(1, 0) = fp[2];
+  Fp(1, 1) = fp[3];
+  Fp(2, 2) = fp[4];
+  return rc;
 }
 
 }  // namespace pfem

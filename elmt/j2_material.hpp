@@ -115,6 +115,15 @@ int j2_return_map(const pfem_j2_params &p, double mu, double f_tr, double psi_n,
 int j2_update(const pfem_j2_params &p, const Mat3 &F, const Mat3 &Fp_n, double psi_n,
               Mat3 &tau, Mat3 &Fp, double &psi, Mat4 *a, J2Info *info = nullptr);
 
+// The same update on the plane-strain components only, the form the T3 element
+// calls (no 3x3 copies, no out-of-plane checks): F, Fp_n and Fp as
+// [11 12 21 22 33] (the history record's order), tau as [11 22 33 12] (the
+// order of pfem_t3_j2's sig), a (may be null) the 4x4 tangent column-major.
+// Same arithmetic and error codes as j2_update, which calls it after checking
+// F and Fp_n for plane form.
+int j2_update_plane(const pfem_j2_params &p, const double F[5], const double Fp_n[5], double psi_n,
+                    double tau[4], double Fp[5], double &psi, double *a, J2Info *info = nullptr);
+
 // Index of the pair (i, j), i, j in {0, 1}, in the 4x4 tangent: 11, 21, 12, 22.
 constexpr int pair_index(int i, int j) { return i + 2 * j; }
 
