@@ -12,6 +12,8 @@ namespace fehost {
 
 // An element's isw 3 (s and p) or 6 (p) without FEAP's commons: d, ul
 // (ndf x nen x 7), xl (ndm x nen), s (nst x nst), p (nst) as in the FEAP call,
+// except that of ul only ul(:,:,1), the total displacement, is set (the host's
+// chunked passes gather nothing else; a kernel that needs more must say so),
 // the element's history blocks h1 = nh1, h3 = nh3 (in) and h2 = nh2 (out),
 // ctan1 = ctan(1).  Adds to s and p; returns 0 or the element's error code.
 using native_elmt_fn = int (*)(const double* d, const double* ul, const double* xl, const double* h1,

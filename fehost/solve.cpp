@@ -155,7 +155,12 @@ class Host {
   // sparse tangent (free dofs, CSC: upper triangle unless full_) and element scatter map
   std::vector<int> Ap_, Ai_;
   std::vector<double> Ax_;
-  std::vector<int> scat_;  // numel * nst * nst, -1 where not free-free
+  // element scatter map, compact: element e's entries k = i + nst j of s that
+  // go into the matrix (free-free, and in the kept triangle) are
+  // scat_k_[scat_off_[e] ..) in increasing k, their places in Ax_ scat_pos_[..]
+  std::vector<long> scat_off_;
+  std::vector<int> scat_pos_;
+  std::vector<unsigned short> scat_k_;  // k < nst^2 <= 182^2 (the deck reader's nen <= 13, ndf <= 14)
   LinearSolver lin_;
   std::vector<double> R_, Rall_, sol_;
   bool sym_ = true;
@@ -273,6 +278,17 @@ class Host {
         ul[slot + i + ndf_ * a] = u_[g] - un_[g];
         ul[2 * slot + i + ndf_ * a] = du_iter_[g];
       }
+    }
+  }
+
+  // The part of gather() a native kernel reads (elements.hpp): ul(:,:,1) and
+  // xl, written without zero-filling the rest of the buffers.
+  void gather_native(int e, double* ul, double* xl) const {
+    const int* ix = &dk_.ix[(size_t)nen_ * e];
+    for (int a = 0; a < nen_; ++a) {
+      const int n = ix[a];
+      for (int i = 0; i < ndm_; ++i) xl[i + ndm_ * a] = n > 0 ? dk_.x[(size_t)ndm_ * (n - 1) + i] : 0.0;
+      for (int i = 0; i < ndf_; ++i) ul[i + ndf_ * a] = n > 0 ? u_[(size_t)ndf_ * (n - 1) + i] : 0.0;
     }
   }
 
@@ -551,11 +567,19 @@ class Host {
     Ax_.assign(Ai_.size(), 0.0);
     res_.nnz = (long)Ai_.size();
     // scatter map: the free rows of node b in a column are consecutive, so one
-    // search per (column, node) instead of per entry
-    scat_.assign((size_t)numel_ * nst_ * nst_, -1);
+    // search per (column, node) instead of per entry.  Built as nst x nst
+    // places (-1: not stored) per element, kept compact: a branch per entry
+    // on a pattern that changes from element to element costs more than the
+    // add itself.
+    scat_off_.assign((size_t)numel_ + 1, 0);
+    scat_pos_.clear();
+    scat_k_.clear();
+    scat_pos_.reserve((size_t)numel_ * (full_ ? nst_ * nst_ : nst_ * (nst_ + 1) / 2));
+    scat_k_.reserve(scat_pos_.capacity());
+    std::vector<int> sc((size_t)nst_ * nst_);
     for (int e = 0; e < numel_; ++e) {
       const int* ix = &dk_.ix[(size_t)nen_ * e];
-      int* sc = &scat_[(size_t)nst_ * nst_ * e];
+      std::fill(sc.begin(), sc.end(), -1);
       for (int a = 0; a < nen_; ++a) {
         if (ix[a] <= 0) continue;
         for (int i = 0; i < ndf_; ++i) {
@@ -573,6 +597,12 @@ class Host {
           }
         }
       }
+      for (int k = 0; k < nst_ * nst_; ++k)
+        if (sc[k] >= 0) {
+          scat_pos_.push_back(sc[k]);
+          scat_k_.push_back((unsigned short)k);
+        }
+      scat_off_[e + 1] = (long)scat_pos_.size();
     }
     lin_.set_pattern(neq_, Ap_.data(), Ai_.data(), !full_);
     R_.assign(neq_, 0.0);
@@ -667,9 +697,10 @@ class Host {
       for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
         const int m = dk_.mat[e] - 1;
         if (!native_[m]) continue;
-        gather(e, w.ul.data(), w.xl.data());
-        if (tang) std::fill(w.s.begin(), w.s.end(), 0.0);
-        std::fill(w.p.begin(), w.p.end(), 0.0);
+        gather_native(e, w.ul.data(), w.xl.data());
+        if (tang)
+          for (double& v : w.s) v = 0.0;
+        for (double& v : w.p) v = 0.0;
         double* h1 = heap_.data() + hoff_[e];
         const int err = native_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], h1 + nh1_[m],
                                    ctan1, isw, ndf_, ndm_, nen_, w.s.data(), w.p.data());
@@ -729,8 +760,15 @@ class Host {
       }
     if (!tang && !(bc_correction && any_duc)) return 0;
     if (tang) {
-      double smax = 0;
-      for (int k = 0; k < nst_ * nst_; ++k) smax = std::max(smax, std::fabs(s[k]));
+      // the largest |s_k| (exactly the one of a single running max: max is exact
+      // and order-free), in four independent chains
+      double m4[4] = {0, 0, 0, 0};
+      const int nss = nst_ * nst_;
+      int k = 0;
+      for (; k + 4 <= nss; k += 4)
+        for (int j = 0; j < 4; ++j) m4[j] = std::max(m4[j], std::fabs(s[k + j]));
+      for (; k < nss; ++k) m4[0] = std::max(m4[0], std::fabs(s[k]));
+      const double smax = std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3]));
       if (!std::isfinite(smax)) return -1;
       if (sym) {
         const double tol = 1e-10 * smax;
@@ -741,9 +779,9 @@ class Host {
               break;
             }
       }
-      const int* sc = &scat_[(size_t)nst_ * nst_ * e];
-      for (int k = 0; k < nst_ * nst_; ++k)
-        if (sc[k] >= 0) Ax_[sc[k]] += s[k];
+      const int* pos = scat_pos_.data();
+      const unsigned short* kk = scat_k_.data();
+      for (long q = scat_off_[e], qe = scat_off_[e + 1]; q < qe; ++q) Ax_[pos[q]] += s[kk[q]];
     }
     if (bc_correction && any_duc) {
       // needs the element stiffness: isw 6 passes have none, so they are
