@@ -15,6 +15,7 @@
 #include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 #include "elmt/feap_commons.h"
 #include "fehost/elements.hpp"
@@ -172,14 +173,28 @@ class Host {
 
   // Element passes in chunks (isw 3, 6): the elements of materials with a
   // reentrant kernel, in 8-32 runs of consecutive elements; the even chunks
-  // at once, then the odd ones, the chunks of one phase touching disjoint
-  // nodes (checked), so that no two threads add to the same entry and every
-  // entry gets its terms in an order fixed by the mesh alone, whatever the
-  // number of threads.  The other elements follow through FEAP's protocol on
-  // the caller.
+  // first, then the odd ones, the chunks of one parity touching disjoint
+  // nodes (checked), and an odd chunk starting only once the even chunks whose
+  // node ranges meet its own are done: no two threads add to the same entry
+  // and every entry gets its terms in an order fixed by the mesh alone (the
+  // even chunk's, then the odd one's), whatever the number of threads.  No
+  // barrier between the parities: a thread done with the even chunks goes on
+  // with the odd ones whose neighbours are done.  The other elements follow
+  // through FEAP's protocol on the caller.
   static constexpr int kMaxChunks = 32, kMinChunked = 2048;
   std::vector<native_elmt_fn> native_;  // per material
   std::vector<int> chunk_;              // chunk bounds (chunks + 1); empty: no chunks
+  // odd chunk c waits for the even chunks chunk_wait_[chunk_wait_off_[c] ..)
+  std::vector<int> chunk_wait_off_, chunk_wait_;
+  // A chunk zeroes the matrix columns of the equations it owns before adding
+  // (the columns of its nodes that no earlier chunk in the schedule touches:
+  // no later one adds to them before it is done), while they are about to be
+  // used, instead of a serial fill of the whole matrix: equation ranges
+  // [a, b) as pairs, chunk_zero_[2 chunk_zero_off_[c] ..); the equations of no
+  // chunk (nodes of non-native elements only) are zeroed before the chunks.
+  std::vector<int> chunk_zero_off_, chunk_zero_, serial_zero_;
+  std::unique_ptr<std::atomic<long>[]> chunk_done_;  // the pass number when the chunk was done
+  long pass_no_ = 0;
   struct Scratch {
     std::vector<double> ul, xl, s, p, duc;
   };
@@ -460,9 +475,19 @@ class Host {
       bool apart = true;
       for (int c = 0; c < k && apart; ++c)
         for (int d = c + 2; d < k && apart; d += 2) apart = hi[c] < lo[d] || hi[d] < lo[c];
-      if (apart) chunk_ = bound;
+      if (!apart) continue;
+      chunk_ = bound;
+      chunk_wait_off_.assign(k + 1, 0);
+      chunk_wait_.clear();
+      for (int c = 0; c < k; ++c) {
+        if (c % 2)
+          for (int d = 0; d < k; d += 2)
+            if (lo[c] <= hi[d] && lo[d] <= hi[c]) chunk_wait_.push_back(d);
+        chunk_wait_off_[c + 1] = (int)chunk_wait_.size();
+      }
     }
     if (chunk_.empty()) return;  // node ranges overlap: one pass in element order
+    setup_chunk_zero();
     int n = opt_.threads > 0 ? opt_.threads : (int)std::thread::hardware_concurrency();
     n = std::max(1, std::min(n, 4));
     scratch_.assign(n, Scratch{});
@@ -476,6 +501,47 @@ class Host {
     if (n > 1) team_ = std::make_unique<Team>(n);
     res_.element_chunks = (int)chunk_.size() - 1;
     res_.element_threads = n;
+  }
+
+  // chunk_zero_, serial_zero_: node n belongs to the first chunk of the
+  // schedule (even chunks, then odd ones) with a native element on it
+  void setup_chunk_zero() {
+    const int nchunks = (int)chunk_.size() - 1;
+    std::vector<int> owner(numnp_, -1);
+    for (int phase = 0; phase < 2; ++phase)
+      for (int c = phase; c < nchunks; c += 2)
+        for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
+          if (!native_[dk_.mat[e] - 1]) continue;
+          for (int a = 0; a < nen_; ++a) {
+            const int n = dk_.ix[(size_t)nen_ * e + a] - 1;
+            if (n >= 0 && owner[n] < 0) owner[n] = c;
+          }
+        }
+    std::vector<std::vector<int>> ranges(nchunks + 1);  // last: no chunk
+    for (int n = 0; n < numnp_; ++n) {
+      std::vector<int>& r = ranges[owner[n] < 0 ? nchunks : owner[n]];
+      for (int i = 0; i < ndf_; ++i) {
+        const int q = eq_[(size_t)ndf_ * n + i];
+        if (q < 0) continue;
+        if (!r.empty() && r.back() == q) ++r.back();
+        else r.insert(r.end(), {q, q + 1});
+      }
+    }
+    chunk_zero_off_.assign(nchunks + 1, 0);
+    chunk_zero_.clear();
+    for (int c = 0; c < nchunks; ++c) {
+      chunk_zero_.insert(chunk_zero_.end(), ranges[c].begin(), ranges[c].end());
+      chunk_zero_off_[c + 1] = (int)chunk_zero_.size() / 2;
+    }
+    serial_zero_ = ranges[nchunks];
+    chunk_done_.reset(new std::atomic<long>[nchunks]);
+    for (int c = 0; c < nchunks; ++c) chunk_done_[c].store(0);
+  }
+
+  // Ax_ = 0 in the columns of the equations [r[0], r[1]), [r[2], r[3]), ...
+  void zero_columns(const int* r, int nranges) {
+    for (int k = 0; k < nranges; ++k)
+      std::fill(Ax_.begin() + Ap_[r[2 * k]], Ax_.begin() + Ap_[r[2 * k + 1]], 0.0);
   }
 
   void setup_dofs() {
@@ -636,7 +702,9 @@ class Host {
     ++res_.timing.assemblies;
     tangent_ready_ = false;
     const bool tang = isw == 3;
-    if (tang) std::fill(Ax_.begin(), Ax_.end(), 0.0);
+    const bool chunked = !chunk_.empty() && (isw == 3 || isw == 6);
+    if (tang && !chunked) std::fill(Ax_.begin(), Ax_.end(), 0.0);
+    if (tang && chunked) zero_columns(serial_zero_.data(), (int)serial_zero_.size() / 2);  // the chunks zero the rest
     std::fill(R_.begin(), R_.end(), 0.0);
     std::fill(Rall_.begin(), Rall_.end(), 0.0);
     for (int n = 0; n < numnp_; ++n)
@@ -647,7 +715,6 @@ class Host {
     sym_ = true;
     double fs = 0;
     pfemer_.ierr = 0;
-    const bool chunked = !chunk_.empty() && (isw == 3 || isw == 6);
     if (chunked) {
       const int ierr = assemble_chunks(isw, bc_correction, fs);
       if (ierr) return ierr;
@@ -692,8 +759,12 @@ class Host {
     std::vector<Part> part(nchunks);
     const bool tang = isw == 3;
     const double ctan1 = eltran_.ctan[0];
+    const long pass = ++pass_no_;
     auto chunk = [&](int c, Scratch& w) {
       Part r;  // on this thread's stack: the parts of two threads share cache lines
+      for (int q = chunk_wait_off_[c]; q < chunk_wait_off_[c + 1]; ++q)
+        while (chunk_done_[chunk_wait_[q]].load(std::memory_order_acquire) != pass) std::this_thread::yield();
+      if (tang) zero_columns(&chunk_zero_[2 * chunk_zero_off_[c]], chunk_zero_off_[c + 1] - chunk_zero_off_[c]);
       for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
         const int m = dk_.mat[e] - 1;
         if (!native_[m]) continue;
@@ -709,17 +780,18 @@ class Host {
         if (!r.fail_el) r.fail_el = e + 1, r.fail_code = err ? err : -1;
       }
       part[c] = r;
+      chunk_done_[c].store(pass, std::memory_order_release);
     };
-    for (int phase = 0; phase < 2; ++phase) {
-      std::atomic<int> next{phase};  // the phase's chunks phase, phase + 2, ..., first come first served
-      const auto job = [&](int t) {
-        for (int c; (c = next.fetch_add(2)) < nchunks;) chunk(c, scratch_[t]);
-      };
-      if (team_)
-        team_->run(job);
-      else
-        job(0);
-    }
+    // one queue, first come first served: chunks 0, 2, 4, ..., then 1, 3, 5, ...
+    const int neven = (nchunks + 1) / 2;
+    std::atomic<int> next{0};
+    const auto job = [&](int t) {
+      for (int i; (i = next.fetch_add(1)) < nchunks;) chunk(i < neven ? 2 * i : 2 * (i - neven) + 1, scratch_[t]);
+    };
+    if (team_)
+      team_->run(job);
+    else
+      job(0);
     int first = 0, code = 0;
     for (const Part& r : part) {
       fs += r.fs;
