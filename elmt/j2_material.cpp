@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 
 
 namespace pfem {
@@ -80,6 +81,12 @@ int brent(const ReturnEq &eq, double lo, double hi, double epsrel, double rtol, 
   gsl_function fn;
   fn.function = &gsl_r;
   fn.params = const_cast<ReturnEq *>(&eq);
+  // GSL's handler is one for the process: two threads switching it off and
+  // back in overlapping calls could restore the aborting handler while the
+  // other is still inside GSL, so the switch and the solve hold one lock (the
+  // path is rare: first yield for m < 1)
+  static std::mutex handler_lock;
+  const std::lock_guard<std::mutex> guard(handler_lock);
   gsl_error_handler_t *old = gsl_set_error_handler_off();
   int status = gsl_root_fsolver_set(solver.get(), &fn, lo, hi);
   for (int it = 0; status == GSL_SUCCESS && it < 200; ++it) {

@@ -4,8 +4,10 @@
 // pfem_j2_update() of pfem_elmt.h wraps j2_update() below; C++ callers may call
 // j2_update() directly with Eigen fixed-size types.  No heap allocation in the
 // update (the GSL bracketing solver is allocated once per thread on first use).
-// Thread safe, except that the rare bracketed path switches GSL's process-wide
-// error handler off for the duration of the GSL call and then restores it.
+// Thread safe; the rare bracketed path switches GSL's process-wide error
+// handler off for the duration of the GSL call and then restores it, under a
+// lock, so that GSL errors come back as codes (other threads' GSL calls made
+// in that time see the handler off too).
 //
 // The mathematics, in the order the code does it
 // -----------------------------------------------
