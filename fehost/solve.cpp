@@ -813,6 +813,12 @@ class Host {
                   double* duc) {
     const int* ix = &dk_.ix[(size_t)nen_ * e];
     bool any_duc = false;
+    // fs in a local: through the reference every += would wait for the stores
+    // to R_ and Rall_ it might alias
+    double f = fs;
+    const int* eq = eq_.data();
+    double* R = R_.data();
+    double* Rall = Rall_.data();
     for (int a = 0; a < nen_; ++a)
       for (int i = 0; i < ndf_; ++i) {
         const int li = i + ndf_ * a;
@@ -820,16 +826,21 @@ class Host {
         if (ix[a] <= 0) continue;
         const size_t g = (size_t)ndf_ * (ix[a] - 1) + i;
         const double pv = p[li];
-        if (!std::isfinite(pv)) return -1;
-        Rall_[g] += pv;
-        fs += pv * pv;
-        if (eq_[g] >= 0) {
-          R_[eq_[g]] += pv;
+        if (!std::isfinite(pv)) {
+          fs = f;
+          return -1;
+        }
+        Rall[g] += pv;
+        f += pv * pv;
+        const int r = eq[g];
+        if (r >= 0) {
+          R[r] += pv;
         } else if (bc_correction) {
           duc[li] = target_[g] - u_[g];
           any_duc = any_duc || duc[li] != 0.0;
         }
       }
+    fs = f;
     if (!tang && !(bc_correction && any_duc)) return 0;
     if (tang) {
       // the largest |s_k| (exactly the one of a single running max: max is exact
@@ -853,7 +864,8 @@ class Host {
       }
       const int* pos = scat_pos_.data();
       const unsigned short* kk = scat_k_.data();
-      for (long q = scat_off_[e], qe = scat_off_[e + 1]; q < qe; ++q) Ax_[pos[q]] += s[kk[q]];
+      double* Ax = Ax_.data();
+      for (long q = scat_off_[e], qe = scat_off_[e + 1]; q < qe; ++q) Ax[pos[q]] += s[kk[q]];
     }
     if (bc_correction && any_duc) {
       // needs the element stiffness: isw 6 passes have none, so they are
