@@ -8,10 +8,22 @@
 #include "elmt/pfem_elmt.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "elmt/j2_material.hpp"
 
 namespace {
+
+// Two doubles in one vector register (GCC / Clang vector extension; SSE2 on
+// x86-64, scalar code elsewhere): IEEE operations lane by lane.
+typedef double V2 __attribute__((vector_size(16)));
+inline V2 splat(double x) { return V2{x, x}; }
+inline V2 load2(const double* p) {
+  V2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store2(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
 
 // Gradients of N_1..N_3 (eq. 13) with respect to the coordinates of the
 // triangle with corners (x[2a], x[2a+1]): dN[2a + i] = dN_a/dx_i.  Returns the
@@ -96,18 +108,18 @@ int t3_kernel(const pfem_j2_params* mp, const double xl[6], const double ul[6], 
   // plus the geometric stiffness g_IJ 1, g_IJ = dN_I/dx . sigma dN_J/dx.
   // am is 4x4 (column-major) over the pairs ij ordered 11,21,12,22: index i + 2 j.
   if (s) {
-    // M_a(i, kl) = dN_a/dx_j a_(ij)(kl), then K_(ai)(bk) = M_a(i, k+2l) dN_b/dx_l.
-    double M[3][2][4];
-    for (int ia = 0; ia < 3; ++ia)
-      for (int i = 0; i < 2; ++i)
-        for (int kl = 0; kl < 4; ++kl)
-          M[ia][i][kl] = a * (dNdx[2 * ia] * am[i + 4 * kl] + dNdx[2 * ia + 1] * am[i + 2 + 4 * kl]);
+    // M_a(i, kl) = dN_a/dx_j a_(ij)(kl), then K_(ai)(bk) = M_a(i, k+2l) dN_b/dx_l,
+    // on pairs i = 1, 2 (contiguous in am, M and s): two-wide vector operations,
+    // each lane the scalar expression's own operations in its order
+    V2 M[3][4];  // M[a][kl] = (M_a(1, kl), M_a(2, kl))
+    for (int ia = 0; ia < 3; ++ia) {
+      const V2 d0 = splat(dNdx[2 * ia]), d1 = splat(dNdx[2 * ia + 1]), av = splat(a);
+      for (int kl = 0; kl < 4; ++kl) M[ia][kl] = av * (d0 * load2(am + 4 * kl) + d1 * load2(am + 2 + 4 * kl));
+    }
     for (int ib = 0; ib < 3; ++ib)
       for (int k = 0; k < 2; ++k) {
-        const double b0 = dNdx[2 * ib], b1 = dNdx[2 * ib + 1];
-        for (int ia = 0; ia < 3; ++ia)
-          for (int i = 0; i < 2; ++i)
-            s[(2 * ia + i) + 6 * (2 * ib + k)] = M[ia][i][k] * b0 + M[ia][i][k + 2] * b1;
+        const V2 b0 = splat(dNdx[2 * ib]), b1 = splat(dNdx[2 * ib + 1]);
+        for (int ia = 0; ia < 3; ++ia) store2(s + 2 * ia + 6 * (2 * ib + k), M[ia][k] * b0 + M[ia][k + 2] * b1);
       }
   }
 
@@ -147,12 +159,15 @@ int pfem_t3_j2_feap(const pfem_j2_params* mp, const double xe[6], const double u
   const int err = t3_kernel(mp, xe, ue, h3, h1, nullptr, h2, want_s ? se : nullptr, pe, nullptr);
   for (int a = 0; a < 3; ++a)
     for (int i = 0; i < 2; ++i) p[ndf * a + i] += pe[2 * a + i];
-  if (want_s)
+  if (want_s) {
+    const V2 c1 = splat(ctan1);
     for (int b = 0; b < 3; ++b)
       for (int k = 0; k < 2; ++k)
-        for (int a = 0; a < 3; ++a)
-          for (int i = 0; i < 2; ++i)
-            s[(ndf * a + i) + (size_t)nst * (ndf * b + k)] += ctan1 * se[(2 * a + i) + 6 * (2 * b + k)];
+        for (int a = 0; a < 3; ++a) {  // i = 1, 2 at once
+          double* sp = s + ndf * a + (size_t)nst * (ndf * b + k);
+          store2(sp, load2(sp) + c1 * load2(se + 2 * a + 6 * (2 * b + k)));
+        }
+  }
   return err;
 }
 
