@@ -2,7 +2,9 @@
 // (paper eqs. 16-23; Simo 1992; Souza Neto, Peric & Owen 2008, ch. 14).
 //
 // pfem_j2_update() of pfem_elmt.h wraps j2_update() below; C++ callers may call
-// j2_update() directly with Eigen fixed-size types.  No heap allocation in the
+// j2_update() directly with Eigen fixed-size types.  Both check the plane form
+// and call j2_update_plane(), the update on the plane-strain components alone,
+// which the T3 element (t3.cpp) calls directly.  No heap allocation in the
 // update (the GSL bracketing solver is allocated once per thread on first use).
 // Thread safe; the rare bracketed path switches GSL's process-wide error
 // handler off for the duration of the GSL call and then restores it, under a
