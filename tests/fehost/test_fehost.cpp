@@ -551,6 +551,52 @@ TEST(FehostElementPasses, ThreadsGiveIdenticalIteratesAndAgreeWithTheProtocol) {
   EXPECT_EQ(r[1].timing.element_calls, r[0].timing.element_calls);
 }
 
+// The chunked passes zero the matrix chunk by chunk (each chunk the columns
+// of the nodes it is the first to touch) and the equations of nodes that only
+// other elements touch before them: a block of USER 1 whose top row of cells
+// is USER 5 (the test library's elastic T3, through the protocol after the
+// chunks) solves as in element order, the same on 1, 2 and 3 threads.
+TEST(FehostElementPasses, MixedNativeAndProtocolElementsZeroTheWholeMatrix) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(40, 30, 4.0, 3.0, 0.3);
+  DeckSpec s;
+  tension_bcs(b, 0.03, s, true);
+  s.nummat = 2;
+  s.more_materials = "MATErial,2\n  USER,5\n  150000, 0.25, 0\n\n";
+  s.batch = time_loop(2, 0.5, 25);
+  s.after = kRamp;
+  std::string text = deck_text(b, s);
+  // the last row of cells (elements numel - 2 nx + 1 .. numel) to material 2
+  int changed = 0;
+  for (int e = b.numel() - 2 * b.nx + 1; e <= b.numel(); ++e) {
+    const std::string from = "\n  " + std::to_string(e) + ", 0, 1, ", to = "\n  " + std::to_string(e) + ", 0, 2, ";
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << e;
+    text.replace(at, from.size(), to);
+    ++changed;
+  }
+  ASSERT_EQ(changed, 80);
+  const fehost::Deck d = fehost::parse_deck_string(text, "mixed.inp");
+  fehost::RunOptions o = quiet_opts(true);
+  fehost::RunResult r[4];
+  for (int t = 1; t <= 3; ++t) {
+    o.threads = t;
+    r[t] = fehost::solve(d, o);
+    ASSERT_TRUE(r[t].ok) << r[t].message;
+    EXPECT_GT(r[t].element_chunks, 0) << "the chunked passes were not used";
+  }
+  o.native_elements = false;
+  r[0] = fehost::solve(d, o);
+  ASSERT_TRUE(r[0].ok) << r[0].message;
+  for (int t = 2; t <= 3; ++t) {
+    EXPECT_TRUE(r[t].u == r[1].u) << t << " threads";
+    EXPECT_EQ(r[t].newton_iterations, r[1].newton_iterations);
+  }
+  EXPECT_EQ(r[1].newton_iterations, r[0].newton_iterations);
+  EXPECT_LE((r[1].u - r[0].u).cwiseAbs().maxCoeff(), 1e-12 * r[0].u.cwiseAbs().maxCoeff());
+  EXPECT_LE((r[1].reaction - r[0].reaction).cwiseAbs().maxCoeff(), 1e-9 * r[0].reaction.cwiseAbs().maxCoeff());
+}
+
 // A node pulled through its neighbours (30 cells, so that every back-tracked
 // update still inverts elements) makes the passes fail: the chunked passes
 // report the failed element of lowest number, as the protocol's
