@@ -19,19 +19,15 @@ namespace {
 // with the same operations.
 #if defined(__GNUC__) || defined(__clang__)
 typedef double V2 __attribute__((vector_size(16)));
+inline V2 splat(double x) { return V2{x, x}; }
 #else
 struct V2 {
   double v[2];
 };
 inline V2 operator+(V2 a, V2 b) { return V2{{a.v[0] + b.v[0], a.v[1] + b.v[1]}}; }
 inline V2 operator*(V2 a, V2 b) { return V2{{a.v[0] * b.v[0], a.v[1] * b.v[1]}}; }
+inline V2 splat(double x) { return V2{{x, x}}; }
 #endif
-inline V2 splat(double x) {
-  V2 v;
-  const double xx[2] = {x, x};
-  std::memcpy(&v, xx, sizeof v);
-  return v;
-}
 inline V2 load2(const double* p) {
   V2 v;
   std::memcpy(&v, p, sizeof v);
