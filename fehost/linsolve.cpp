@@ -1,6 +1,9 @@
 // fehost/linsolve.cpp — CHOLMOD / UMFPACK behind LinearSolver.
 #include "fehost/linsolve.hpp"
 
+#include "fehost/linsolve_split.hpp"
+#include "fehost/team.hpp"
+
 #include <cholmod.h>
 #include <umfpack.h>
 
@@ -13,6 +16,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <unordered_map>
 #include <vector>
@@ -174,6 +178,11 @@ void use_block_cache() {
 
 }  // namespace
 
+namespace detail {
+OmpSerialScope::OmpSerialScope(bool on_) : on(on_) { t_serial += on; }
+OmpSerialScope::~OmpSerialScope() { t_serial -= on; }
+}  // namespace detail
+
 long LinearSolver::plain_regions() { return g_plain_regions.load(); }
 
 bool LinearSolver::default_serial_cholmod() {
@@ -193,6 +202,10 @@ struct LinearSolver::Impl {
   bool use_chol = false; // what the last factor() used
   bool ever_chol = false, ever_umf = false;
   bool upper_only = false;
+  // the split (linsolve_split.hpp): tried once per pattern, on while it works
+  detail::SplitCholesky split;
+  bool split_tried = false, split_on = false, use_split = false;
+  std::unique_ptr<Team> team;  // 2 threads for the split's subdomains
   // UMFPACK on an upper-only pattern: both triangles, entry k from Ax[from[k]]
   std::vector<int> fp, fi, from;
   std::vector<double> fx;
@@ -210,6 +223,8 @@ struct LinearSolver::Impl {
   }
   ~Impl() { clear(); cholmod_finish(&cc); }
   void clear() {
+    split.clear();
+    split_tried = split_on = use_split = false;
     if (L) cholmod_free_factor(&L, &cc);
     if (num) umfpack_di_free_numeric(&num);
     if (sym) umfpack_di_free_symbolic(&sym);
@@ -218,7 +233,7 @@ struct LinearSolver::Impl {
   }
 };
 
-LinearSolver::LinearSolver() : m_((use_block_cache(), new Impl)) {}
+LinearSolver::LinearSolver() : m_((use_block_cache(), detail::blas_info(), new Impl)) {}
 LinearSolver::~LinearSolver() { delete m_; }
 
 void LinearSolver::set_pattern(int n, const int* Ap, const int* Ai, bool upper_only) {
@@ -268,6 +283,17 @@ void LinearSolver::mirror_pattern() {
     }
 }
 
+bool LinearSolver::split_wanted() const {
+  if (split_mode_ == 0) return false;
+  if (split_mode_ > 0) return true;
+  return threads_ >= 2 && detail::blas_info().concurrent && m_->n >= kSplitMinN;
+}
+
+bool LinearSolver::split_used() const { return m_->use_split; }
+int LinearSolver::split_separator() const { return m_->split_on ? m_->split.separator() : 0; }
+bool LinearSolver::concurrent_blas() { return detail::blas_info().concurrent; }
+std::string LinearSolver::blas_name() { return detail::blas_info().name; }
+
 std::string LinearSolver::used() const {
   if (m_->ever_chol && m_->ever_umf) return "cholmod+umfpack";
   if (m_->ever_umf) return "umfpack";
@@ -279,8 +305,29 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
   s.Ax = Ax;
   why_.clear();
   if (s.n == 0) return true;
+  s.use_split = false;
   if (symmetric && s.chol_ok) {
     s.A.x = const_cast<double*>(Ax);
+    if (!s.split_tried && !s.L && split_wanted()) {
+      s.split_tried = true;
+      if (threads_ >= 2 && detail::blas_info().concurrent && !s.team) s.team = std::make_unique<Team>(2);
+      std::string w;
+      s.split_on = s.split.analyze(s.n, s.Ap, s.Ai, s.team.get(), serial_, w);
+      split_why_ = s.split_on ? "" : w;
+      if (s.split_on) lnz_ = s.split.lnz(), flops_ = s.split.flops();
+    }
+    if (s.split_on) {
+      std::string w;
+      const int st = s.split.factor(Ax, s.team.get(), serial_, w);
+      if (st == 0) {
+        s.use_chol = s.ever_chol = s.use_split = true;
+        return true;
+      }
+      // not positive definite or failed: the single factor decides (CHOLMOD, then UMFPACK)
+      split_why_ = w;
+      s.split_on = false;
+      s.split.clear();
+    }
     if (!s.L) {
       // AMD up to 300k equations: on 2D T3 meshes to 200k equations METIS's
       // orderings save 10-20 % of the flops but no factorisation time (BLAS
@@ -356,6 +403,10 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
 bool LinearSolver::solve(const double* b, double* x) {
   Impl& s = *m_;
   if (s.n == 0) return true;
+  if (s.use_split) {
+    if (!s.split.solve(b, x, s.team.get(), serial_, why_)) return false;
+    return true;
+  }
   if (s.use_chol) {
     cholmod_dense B{};
     B.nrow = s.n;

@@ -2,6 +2,9 @@
 // CHOLMOD (supernodal, symbolic analysis once per pattern) while the tangent
 // is symmetric positive definite; UMFPACK (symbolic analysis once per
 // pattern) when it is not symmetric or CHOLMOD finds it not positive definite.
+// With two threads a large SPD tangent is split by one level of nested
+// dissection and CHOLMOD factorises the two subdomains at once, the separator's
+// Schur complement densely (linsolve_split.hpp; fehost/README.md).
 // SuiteSparse's blocks of 1 MiB and more are kept for reuse (linsolve.cpp).
 #pragma once
 #include <string>
@@ -36,20 +39,50 @@ class LinearSolver {
   // threads): > 0 shows that fehost's GOMP_parallel interposes libgomp's.
   static long plain_regions();
 
+  // Threads for factor() / solve() (default 1).  With 2 or more, n >=
+  // kSplitMinN and a BLAS that two threads may call at once (concurrent_blas)
+  // factor() splits the SPD tangent: partition, orderings and analyses once
+  // per pattern (at its first symmetric factor()), the numerical work per
+  // factor() on two threads.  The split's x does not depend on the thread
+  // count (bit-identical) and agrees with the single factor's to round-off.
+  // When the split does not fit the pattern (degenerate or unbalanced
+  // partition, separator too large) or fails (a subdomain or the Schur
+  // complement not positive definite) factor() goes on as without it:
+  // CHOLMOD on the whole matrix, then UMFPACK; split_why() says why.
+  void set_threads(int n) { threads_ = n < 1 ? 1 : n; }
+  // -1 (default) as above; 0 never split; 1 split whenever the pattern
+  // allows, at any size and thread count (1 thread: the subdomains in turn).
+  // Read at the first factor() of each pattern.
+  void set_split(int mode) { split_mode_ = mode; }
+  static constexpr int kSplitMinN = 20000;
+  // the last successful factor() used the split; its separator size (0 if none)
+  bool split_used() const;
+  int split_separator() const;
+  const std::string& split_why() const { return split_why_; }
+  // the BLAS CHOLMOD calls: OpenBLAS's pthreads build (set to one thread of
+  // its own) or a BLAS without shared buffers; not OpenBLAS's serial build
+  // without USE_LOCKING (Debian's libopenblas0-serial)
+  static bool concurrent_blas();
+  static std::string blas_name();
+
   const std::string& why() const { return why_; }
   // "cholmod", "umfpack" or "cholmod+umfpack": what factor() used so far.
   std::string used() const;
   // CHOLMOD's symbolic analysis: non-zeros of L and flops of one factorisation
+  // (with the split: of both subdomain factors, and the dense S)
   double factor_nnz() const { return lnz_; }
   double factor_flops() const { return flops_; }
 
  private:
   void mirror_pattern();
+  bool split_wanted() const;
   struct Impl;
   Impl* m_;
   std::string why_;
   double lnz_ = 0, flops_ = 0;
   bool serial_ = default_serial_cholmod();
+  int threads_ = 1, split_mode_ = -1;
+  std::string split_why_;
 };
 
 }  // namespace fehost

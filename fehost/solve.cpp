@@ -98,6 +98,7 @@ class Host {
       setup_history();
       setup_dofs();
       if (opt_.cholmod_serial >= 0) lin_.set_serial_cholmod(opt_.cholmod_serial > 0);
+      lin_.set_threads(opt_.threads > 0 ? opt_.threads : (int)std::thread::hardware_concurrency());
       setup_pattern();
       check_elements();
       setup_chunks();

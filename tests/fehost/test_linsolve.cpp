@@ -6,6 +6,7 @@
 
 #include <SuiteSparse_config.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <vector>
@@ -163,4 +164,182 @@ TEST(FehostLinsolve, UpperTrianglePatternForBothSolvers) {
     EXPECT_FALSE(up.factor(U.x.data(), false));
     EXPECT_FALSE(up.why().empty());
   }
+}
+
+// ---------------------------------------------------------------- the split
+namespace {
+
+// Plane-strain linear triangles (E = 1, nu = 0.3) on an m x m node grid, two
+// dofs a node, + shift * I: SPD for shift > 0, indefinite for shift well
+// below 0.  Full CSC, rows sorted.  With gap, a second grid of m x m nodes
+// beside it, not coupled to the first (two components).
+Csc elastic(int m, double shift, bool gap = false) {
+  const int nodes = m * m * (gap ? 2 : 1);
+  const double nu = 0.3, f = 1.0 / ((1 + nu) * (1 - 2 * nu));
+  const double D[3][3] = {{f * (1 - nu), f * nu, 0}, {f * nu, f * (1 - nu), 0}, {0, 0, f * (1 - 2 * nu) / 2}};
+  struct T {
+    int r, c;
+    double v;
+  };
+  std::vector<T> t;
+  for (int g = 0; g < (gap ? 2 : 1); ++g)
+    for (int a = 0; a + 1 < m; ++a)
+      for (int b = 0; b + 1 < m; ++b) {
+        const int o = g * m * m, n00 = o + a * m + b, n01 = n00 + 1, n10 = n00 + m, n11 = n10 + 1;
+        for (const auto& tri : {std::vector<int>{n00, n01, n11}, std::vector<int>{n00, n11, n10}}) {
+          double x[3], y[3];
+          for (int k = 0; k < 3; ++k) x[k] = (tri[k] - o) % m, y[k] = (tri[k] - o) / m * 1.1;
+          const double area = 0.5 * std::fabs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]));
+          double B[3][6] = {};
+          for (int k = 0; k < 3; ++k) {
+            const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+            const double bk = (y[k1] - y[k2]) / (2 * area), ck = (x[k2] - x[k1]) / (2 * area);
+            B[0][2 * k] = bk, B[1][2 * k + 1] = ck, B[2][2 * k] = ck, B[2][2 * k + 1] = bk;
+          }
+          for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j) {
+              double v = 0;
+              for (int p = 0; p < 3; ++p)
+                for (int q = 0; q < 3; ++q) v += B[p][i] * D[p][q] * B[q][j];
+              t.push_back({2 * tri[i / 2] + i % 2, 2 * tri[j / 2] + j % 2, v * area});
+            }
+        }
+      }
+  for (int k = 0; k < 2 * nodes; ++k) t.push_back({k, k, shift});
+  std::sort(t.begin(), t.end(), [](const T& a, const T& b) { return a.c != b.c ? a.c < b.c : a.r < b.r; });
+  Csc A;
+  A.n = 2 * nodes;
+  A.p.assign(A.n + 1, 0);
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (k > 0 && t[k].r == t[k - 1].r && t[k].c == t[k - 1].c) {
+      A.x.back() += t[k].v;
+      continue;
+    }
+    A.i.push_back(t[k].r), A.x.push_back(t[k].v);
+    ++A.p[t[k].c + 1];
+  }
+  for (int c = 0; c < A.n; ++c) A.p[c + 1] += A.p[c];
+  return A;
+}
+
+// x of A x = b by a solver with the given split mode and threads
+std::vector<double> solve_with(const Csc& A, const std::vector<double>& b, int split, int threads,
+                               bool* split_used = nullptr, int* separator = nullptr) {
+  fehost::LinearSolver s;
+  s.set_threads(threads);
+  s.set_split(split);
+  s.set_pattern(A.n, A.p.data(), A.i.data());
+  std::vector<double> x(A.n);
+  EXPECT_TRUE(s.factor(A.x.data(), true)) << s.why();
+  EXPECT_TRUE(s.solve(b.data(), x.data())) << s.why();
+  if (split_used) *split_used = s.split_used();
+  if (separator) *separator = s.split_separator();
+  return x;
+}
+
+double rel_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double dd = 0, bb = 0;
+  for (size_t k = 0; k < a.size(); ++k) dd += (a[k] - b[k]) * (a[k] - b[k]), bb += b[k] * b[k];
+  return std::sqrt(dd / bb);
+}
+
+}  // namespace
+
+// 2D elasticity, 24 200 equations: the split (forced, and automatic with two
+// threads where the BLAS allows) agrees with the single factor to round-off.
+TEST(FehostLinsolveSplit, AgreesWithSingleFactor) {
+  const Csc A = elastic(110, 1e-3);
+  ASSERT_GE(A.n, fehost::LinearSolver::kSplitMinN);
+  const std::vector<double> b = rhs(A.n);
+  bool used = false;
+  int ns = 0;
+  const std::vector<double> x1 = solve_with(A, b, 0, 1, &used);
+  EXPECT_FALSE(used);
+  const std::vector<double> xs = solve_with(A, b, 1, 2, &used, &ns);
+  EXPECT_TRUE(used);
+  EXPECT_GT(ns, 100);  // a line of ~110 nodes across the grid
+  EXPECT_LT(ns, 600);
+  EXPECT_LT(residual(A, xs, b), 1e-12);
+  EXPECT_LT(rel_diff(xs, x1), 1e-12);
+  const std::vector<double> xa = solve_with(A, b, -1, 2, &used);
+  EXPECT_EQ(used, fehost::LinearSolver::concurrent_blas()) << fehost::LinearSolver::blas_name();
+  EXPECT_LT(rel_diff(xa, x1), 1e-12);
+  // automatic, one thread: the single factor
+  solve_with(A, b, -1, 1, &used);
+  EXPECT_FALSE(used);
+}
+
+// One thread running both subdomains in turn, or two at once: bit-identical.
+TEST(FehostLinsolveSplit, ThreadCountIndependent) {
+  const Csc A = elastic(100, 1e-3);
+  const std::vector<double> b = rhs(A.n);
+  bool u1 = false, u2 = false;
+  const std::vector<double> x1 = solve_with(A, b, 1, 1, &u1);
+  const std::vector<double> x2 = solve_with(A, b, 1, 2, &u2);
+  EXPECT_TRUE(u1 && u2);
+  EXPECT_EQ(x1, x2);
+}
+
+// Two components of equal size: an empty separator, S of size 0.
+TEST(FehostLinsolveSplit, DisconnectedSides) {
+  const Csc A = elastic(60, 1e-3, true);
+  const std::vector<double> b = rhs(A.n);
+  bool used = false;
+  int ns = -1;
+  const std::vector<double> xs = solve_with(A, b, 1, 2, &used, &ns);
+  EXPECT_TRUE(used);
+  EXPECT_EQ(ns, 0);
+  EXPECT_LT(residual(A, xs, b), 1e-12);
+  EXPECT_LT(rel_diff(xs, solve_with(A, b, 0, 1)), 1e-12);
+}
+
+// Indefinite (K - 0.05 I): the split's subdomains or S are not positive
+// definite; factor() falls back to CHOLMOD (refuses too), then UMFPACK.
+TEST(FehostLinsolveSplit, IndefiniteFallsBack) {
+  const Csc A = elastic(80, -0.05);
+  const std::vector<double> b = rhs(A.n);
+  fehost::LinearSolver s;
+  s.set_threads(2);
+  s.set_split(1);
+  s.set_pattern(A.n, A.p.data(), A.i.data());
+  ASSERT_TRUE(s.factor(A.x.data(), true)) << s.why();
+  EXPECT_FALSE(s.split_used());
+  EXPECT_FALSE(s.split_why().empty());
+  EXPECT_EQ(s.used(), "umfpack");
+  std::vector<double> x(A.n);
+  ASSERT_TRUE(s.solve(b.data(), x.data())) << s.why();
+  EXPECT_LT(residual(A, x, b), 1e-10);
+}
+
+// One pattern, new values at each factor(); then other patterns on the same
+// solver: each solution agrees with a fresh single factor's.
+TEST(FehostLinsolveSplit, NewValuesAndPatterns) {
+  fehost::LinearSolver s;
+  s.set_threads(2);
+  s.set_split(1);
+  for (int m : {90, 70, 90}) {
+    Csc A = elastic(m, 1e-3, m == 70);
+    const std::vector<double> b = rhs(A.n);
+    s.set_pattern(A.n, A.p.data(), A.i.data());
+    for (int rep = 0; rep < 3; ++rep) {
+      for (int c = 0; c < A.n; ++c)  // a new diagonal, the same pattern
+        for (int k = A.p[c]; k < A.p[c + 1]; ++k)
+          if (A.i[k] == c) A.x[k] += 0.02 * rep * (1 + std::sin(0.1 * c));
+      ASSERT_TRUE(s.factor(A.x.data(), true)) << s.why();
+      EXPECT_TRUE(s.split_used()) << s.split_why();
+      std::vector<double> x(A.n);
+      ASSERT_TRUE(s.solve(b.data(), x.data())) << s.why();
+      EXPECT_LT(residual(A, x, b), 1e-12) << "m = " << m << ", factorisation " << rep;
+      EXPECT_LT(rel_diff(x, solve_with(A, b, 0, 1)), 1e-12);
+    }
+  }
+  EXPECT_EQ(s.used(), "cholmod");
+}
+
+// Below kSplitMinN the automatic mode keeps the single factor.
+TEST(FehostLinsolveSplit, SmallMatrixStaysSingle) {
+  const Csc A = elastic(40, 1e-3);
+  bool used = true;
+  solve_with(A, rhs(A.n), -1, 2, &used);
+  EXPECT_FALSE(used);
 }

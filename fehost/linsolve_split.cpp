@@ -1,0 +1,486 @@
+// fehost/linsolve_split.cpp — see linsolve_split.hpp.
+#include "fehost/linsolve_split.hpp"
+
+#include <cholmod.h>
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "fehost/team.hpp"
+
+namespace fehost {
+namespace detail {
+
+namespace {
+
+// Fortran BLAS / LAPACK, looked up at run time (CHOLMOD brought them into the
+// process; fehost links no BLAS of its own).
+using potrf_fn = void (*)(const char*, const int*, double*, const int*, int*, size_t);
+using potrs_fn = void (*)(const char*, const int*, const int*, const double*, const int*, double*, const int*,
+                          int*, size_t);
+using syrk_fn = void (*)(const char*, const char*, const int*, const int*, const double*, const double*,
+                         const int*, const double*, double*, const int*, size_t, size_t);
+using trmv_fn = void (*)(const char*, const char*, const char*, const int*, const double*, const int*, double*,
+                         const int*, size_t, size_t, size_t);
+struct Dense {
+  potrf_fn potrf = nullptr;
+  potrs_fn potrs = nullptr;
+  syrk_fn syrk = nullptr;
+  trmv_fn trmv = nullptr;
+};
+Dense g_dense;
+
+// A separator larger than this (or than n / 4) is not worth a dense S.
+constexpr int kMaxSeparator = 2000;
+
+cholmod_dense dense_view(double* x, int n) {
+  cholmod_dense B{};
+  B.nrow = n;
+  B.ncol = 1;
+  B.nzmax = n;
+  B.d = n;
+  B.x = x;
+  B.xtype = CHOLMOD_REAL;
+  B.dtype = CHOLMOD_DOUBLE;
+  return B;
+}
+
+// f(0) and f(1): on the team's two threads when it has them, else in order.
+template <class F>
+void both(Team* team, F&& f) {
+  if (team && team->size() >= 2) {
+    team->run([&](int t) {
+      if (t < 2) f(t);
+    });
+  } else {
+    f(0);
+    f(1);
+  }
+}
+
+// Connected components of the graph of K (entries read in both directions),
+// the largest first, each to the lighter side: true if both sides get n / 8.
+bool split_components(int n, const int* Ap, const int* Ai, std::vector<int>& where) {
+  std::vector<int> head(n, -1), comp(n, -1);
+  {  // union-find over the entries
+    for (int c = 0; c < n; ++c) head[c] = c;
+    auto find = [&](int a) {
+      while (head[a] != a) a = head[a] = head[head[a]];
+      return a;
+    };
+    for (int c = 0; c < n; ++c)
+      for (int k = Ap[c]; k < Ap[c + 1]; ++k) {
+        const int a = find(Ai[k]), b = find(c);
+        if (a != b) head[std::max(a, b)] = std::min(a, b);
+      }
+    for (int c = 0; c < n; ++c) comp[c] = find(c);
+  }
+  std::vector<int> size(n, 0);
+  for (int c = 0; c < n; ++c) ++size[comp[c]];
+  std::vector<int> roots;
+  for (int c = 0; c < n; ++c)
+    if (comp[c] == c) roots.push_back(c);
+  if (roots.size() < 2) return false;
+  std::stable_sort(roots.begin(), roots.end(), [&](int a, int b) { return size[a] > size[b]; });
+  int side_n[2] = {0, 0};
+  std::vector<int> side(n, 0);
+  for (int r : roots) {
+    const int s = side_n[1] < side_n[0];
+    side[r] = s;
+    side_n[s] += size[r];
+  }
+  if (std::min(side_n[0], side_n[1]) < n / 8) return false;
+  for (int c = 0; c < n; ++c) where[c] = side[comp[c]];
+  return true;
+}
+
+}  // namespace
+
+// Debian 12's libopenblas0-serial 0.3.21 is built without USE_LOCKING: its
+// blas_memory_alloc claims a buffer of the shared table (memory[].used)
+// with no lock or atomic (objdump: the only locks are around the one-time
+// initialisation), and every level-3 call takes such a buffer, so two threads
+// may compute in the same buffer.  The pthreads build (SMP) locks that table;
+// set to one thread it runs each call on its caller.  OpenBLAS's OpenMP build
+// is not assumed safe for calls from threads outside OpenMP.  Other BLAS
+// (reference, BLIS, MKL) keep no such shared buffers.
+const BlasInfo& blas_info() {
+  static const BlasInfo info = [] {
+    BlasInfo b;
+    auto config = reinterpret_cast<char* (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_config"));
+    auto parallel = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
+    auto set_threads = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    if (config && parallel) {
+      b.name = config();
+      const int p = parallel();  // 0 sequential, 1 pthreads, 2 OpenMP
+      if (set_threads) set_threads(1);
+      b.concurrent = p == 1 || (p == 0 && b.name.find("USE_LOCKING") != std::string::npos);
+    } else {
+      b.name = "unknown BLAS";
+      b.concurrent = true;
+    }
+    g_dense.potrf = reinterpret_cast<potrf_fn>(dlsym(RTLD_DEFAULT, "dpotrf_"));
+    g_dense.potrs = reinterpret_cast<potrs_fn>(dlsym(RTLD_DEFAULT, "dpotrs_"));
+    g_dense.syrk = reinterpret_cast<syrk_fn>(dlsym(RTLD_DEFAULT, "dsyrk_"));
+    g_dense.trmv = reinterpret_cast<trmv_fn>(dlsym(RTLD_DEFAULT, "dtrmv_"));
+    b.dense = g_dense.potrf && g_dense.potrs && g_dense.syrk && g_dense.trmv;
+    return b;
+  }();
+  return info;
+}
+
+// One subdomain: M = [A_ii B_i; B_i' C] in local numbering (interior dofs
+// ascending, then the separator in sep_ order), its upper triangle in CSC.
+struct SplitCholesky::Part {
+  int na = 0, m = 0, ns = 0;
+  std::vector<int> glob;  // local -> global dof
+  std::vector<int> p, i, src;  // M's pattern; value k from Ax[src[k]]
+  std::vector<double> x;
+  std::vector<int> perm;  // CAMD with the separator last, in sep_ order
+  cholmod_common cc;
+  cholmod_sparse A{};
+  cholmod_factor* L = nullptr;
+  std::vector<double> lss, P;  // Lss (lower, column-major ns x ns), Lss Lss'
+  cholmod_dense *X = nullptr, *Y = nullptr, *E = nullptr;  // cholmod_solve2 work
+  std::vector<double> y, g;
+  int status = 0;  // of the last factor: as SplitCholesky::factor
+  std::string why;
+
+  Part() {
+    cholmod_start(&cc);
+    cc.print = 0;
+    cc.error_handler = nullptr;
+    cc.supernodal = CHOLMOD_SUPERNODAL;
+    cc.nrelax[0] = 16;  // as LinearSolver's single factor
+    cc.nrelax[1] = 64;
+    cc.nrelax[2] = 192;
+  }
+  ~Part() {
+    free_factor();
+    cholmod_finish(&cc);
+  }
+  void free_factor() {
+    if (L) cholmod_free_factor(&L, &cc);
+    if (X) cholmod_free_dense(&X, &cc);
+    if (Y) cholmod_free_dense(&Y, &cc);
+    if (E) cholmod_free_dense(&E, &cc);
+    L = nullptr;
+    X = Y = E = nullptr;
+  }
+
+  // CAMD ordering (separator last) and CHOLMOD's supernodal analysis with it
+  bool analyze(bool serial) {
+    std::memset(&A, 0, sizeof A);
+    A.nrow = A.ncol = m;
+    A.nzmax = p[m];
+    A.p = p.data();
+    A.i = i.data();
+    A.x = x.data();
+    A.stype = 1;
+    A.itype = CHOLMOD_INT;
+    A.xtype = CHOLMOD_REAL;
+    A.dtype = CHOLMOD_DOUBLE;
+    A.sorted = 1;
+    A.packed = 1;
+    OmpSerialScope scope(serial);
+    std::vector<int> cmember(m, 0);
+    for (int k = na; k < m; ++k) cmember[k] = 1;
+    perm.assign(m, 0);
+    if (!cholmod_camd(&A, nullptr, 0, cmember.data(), perm.data(), &cc)) {
+      why = "CAMD failed (status " + std::to_string(cc.status) + ")";
+      return false;
+    }
+    for (int k = na; k < m; ++k)
+      if (perm[k] < na) {
+        why = "CAMD did not order the separator last";
+        return false;
+      }
+    for (int k = na; k < m; ++k) perm[k] = k;  // the separator in sep_ order: both Lss alike
+    cc.nmethods = 1;
+    cc.method[0].ordering = CHOLMOD_GIVEN;
+    cc.postorder = 0;  // keeps the separator last
+    L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &cc);
+    if (!L || !L->is_super) {
+      why = "CHOLMOD analysis of a subdomain failed (status " + std::to_string(cc.status) + ")";
+      return false;
+    }
+    const int* lp = static_cast<const int*>(L->Perm);
+    if (!std::equal(perm.begin(), perm.end(), lp)) {
+      why = "CHOLMOD changed the given ordering";
+      return false;
+    }
+    lss.assign((size_t)ns * ns, 0.0);
+    P.assign((size_t)ns * ns, 0.0);
+    y.assign(m, 0.0);
+    g.assign(ns, 0.0);
+    return true;
+  }
+
+  void factor(const double* Ax, bool serial) {
+    for (size_t k = 0; k < src.size(); ++k) x[k] = Ax[src[k]];
+    {
+      OmpSerialScope scope(serial);
+      cholmod_factorize(&A, L, &cc);
+    }
+    if (cc.status == CHOLMOD_NOT_POSDEF) {
+      status = 1;
+      why = "a subdomain matrix is not positive definite";
+      return;
+    }
+    if (cc.status != CHOLMOD_OK) {
+      status = -1;
+      why = "CHOLMOD factorisation of a subdomain failed (status " + std::to_string(cc.status) + ")";
+      return;
+    }
+    status = 0;
+    if (ns == 0) return;
+    // Lss: the columns >= na of the supernodal L (each supernode a dense
+    // column-major block, its rows in L->s, own columns first)
+    std::fill(lss.begin(), lss.end(), 0.0);
+    const int* super = static_cast<const int*>(L->super);
+    const int* pi = static_cast<const int*>(L->pi);
+    const int* px = static_cast<const int*>(L->px);
+    const int* ls = static_cast<const int*>(L->s);
+    const double* lx = static_cast<const double*>(L->x);
+    for (size_t s = 0; s < L->nsuper; ++s) {
+      const int k1 = super[s], k2 = super[s + 1];
+      if (k2 <= na) continue;
+      const int nsrow = pi[s + 1] - pi[s];
+      for (int k = std::max(k1, na); k < k2; ++k) {
+        const int c = k - k1;
+        for (int r = c; r < nsrow; ++r)
+          lss[(size_t)(ls[pi[s] + r] - na) + (size_t)(k - na) * ns] = lx[px[s] + r + (size_t)c * nsrow];
+      }
+    }
+    // P = Lss Lss' (lower triangle)
+    const double one = 1.0, zero = 0.0;
+    g_dense.syrk("L", "N", &ns, &ns, &one, lss.data(), &ns, &zero, P.data(), &ns, 1, 1);
+  }
+
+  // y = L^-1 P [f_i; 0], g = Lss b_i with b_i the trailing part of y
+  bool forward(const double* b, bool serial) {
+    for (int k = 0; k < na; ++k) y[k] = b[glob[perm[k]]];
+    std::fill(y.begin() + na, y.end(), 0.0);
+    cholmod_dense B = dense_view(y.data(), m);
+    {
+      OmpSerialScope scope(serial);
+      if (!cholmod_solve2(CHOLMOD_L, L, &B, nullptr, &X, nullptr, &Y, &E, &cc)) return false;
+    }
+    std::memcpy(y.data(), X->x, sizeof(double) * m);
+    if (ns == 0) return true;
+    std::copy(y.begin() + na, y.end(), g.begin());
+    const int inc = 1;
+    g_dense.trmv("L", "N", "N", &ns, lss.data(), &ns, g.data(), &inc, 1, 1, 1);
+    return true;
+  }
+
+  // [x_i; x_s] = P' L'^-1 [a_i; Lss' x_s]: the interior part into x
+  bool back(const double* xs, double* xout, bool serial) {
+    if (ns > 0) {
+      std::copy(xs, xs + ns, y.begin() + na);
+      const int inc = 1;
+      g_dense.trmv("L", "T", "N", &ns, lss.data(), &ns, y.data() + na, &inc, 1, 1, 1);
+    }
+    cholmod_dense B = dense_view(y.data(), m);
+    {
+      OmpSerialScope scope(serial);
+      if (!cholmod_solve2(CHOLMOD_Lt, L, &B, nullptr, &X, nullptr, &Y, &E, &cc)) return false;
+    }
+    const double* w = static_cast<const double*>(X->x);
+    for (int k = 0; k < na; ++k) xout[glob[perm[k]]] = w[k];
+    return true;
+  }
+};
+
+SplitCholesky::SplitCholesky() {}
+SplitCholesky::~SplitCholesky() {}
+
+void SplitCholesky::clear() {
+  part_[0].reset();
+  part_[1].reset();
+  n_ = ns_ = 0;
+}
+
+int SplitCholesky::part_size(int i) const { return part_[i] ? part_[i]->na : 0; }
+double SplitCholesky::lnz() const {
+  return part_[0] && part_[1] ? part_[0]->cc.lnz + part_[1]->cc.lnz : 0.0;
+}
+double SplitCholesky::flops() const {
+  return part_[0] && part_[1] ? part_[0]->cc.fl + part_[1]->cc.fl + (double)ns_ * ns_ * ns_ * (2.0 + 1.0 / 3) : 0.0;
+}
+
+bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, bool serial, std::string& why) {
+  clear();
+  if (!blas_info().dense) {
+    why = "no dense BLAS / LAPACK found";
+    return false;
+  }
+  n_ = n;
+  for (auto& q : part_) q = std::make_unique<Part>();
+  // 0 / 1 left / right, 2 separator: whole connected components when they
+  // make two balanced sides (an empty separator), else METIS's bisection
+  std::vector<int> where(n);
+  if (!split_components(n, Ap, Ai, where)) {
+    cholmod_sparse K{};
+    K.nrow = K.ncol = n;
+    K.nzmax = Ap[n];
+    K.p = const_cast<int*>(Ap);
+    K.i = const_cast<int*>(Ai);
+    K.stype = 1;
+    K.itype = CHOLMOD_INT;
+    K.xtype = CHOLMOD_PATTERN;
+    K.dtype = CHOLMOD_DOUBLE;
+    K.sorted = 1;
+    K.packed = 1;
+    OmpSerialScope scope(serial);
+    const long nsep = cholmod_bisect(&K, nullptr, 0, 1, where.data(), &part_[0]->cc);
+    if (nsep < 0) {
+      why = "bisection failed (status " + std::to_string(part_[0]->cc.status) + ")";
+      return false;
+    }
+  }
+  int count[3] = {0, 0, 0};
+  std::vector<int> loc(n);  // index within the dof's part, or in the separator
+  for (int g = 0; g < n; ++g) {
+    if (where[g] < 0 || where[g] > 2) {
+      why = "bisection out of range";
+      return false;
+    }
+    loc[g] = count[where[g]]++;
+  }
+  ns_ = count[2];
+  if (std::min(count[0], count[1]) < n / 8) {
+    why = "unbalanced bisection (" + std::to_string(count[0]) + " / " + std::to_string(count[1]) + ")";
+    return false;
+  }
+  if (ns_ > kMaxSeparator || ns_ > n / 4) {
+    why = "separator too large (" + std::to_string(ns_) + ")";
+    return false;
+  }
+  sep_.clear();
+  for (int g = 0; g < n; ++g)
+    if (where[g] == 2) sep_.push_back(g);
+  for (int h = 0; h < 2; ++h) {
+    Part& q = *part_[h];
+    q.na = count[h];
+    q.ns = ns_;
+    q.m = q.na + ns_;
+    q.glob.assign(q.m, 0);
+    for (int g = 0; g < n; ++g)
+      if (where[g] == h) q.glob[loc[g]] = g;
+    for (int t = 0; t < ns_; ++t) q.glob[q.na + t] = sep_[t];
+  }
+  // entries (rows <= column) to the parts: (row, column, source) with
+  // row <= column in local numbering; C's into both and into S's list
+  std::vector<int> ent[2];
+  c_src_.clear(), c_pos_.clear();
+  for (int c = 0; c < n; ++c)
+    for (int k = Ap[c]; k < Ap[c + 1]; ++k) {
+      const int r = Ai[k];
+      if (r > c) continue;  // CHOLMOD reads the upper triangle only
+      const int wr = where[r], wc = where[c];
+      if ((wr == 0 && wc == 1) || (wr == 1 && wc == 0)) {
+        why = "the two sides are coupled: not a separator";
+        return false;
+      }
+      for (int h = 0; h < 2; ++h) {
+        if ((wr != h && wr != 2) || (wc != h && wc != 2)) continue;
+        const Part& q = *part_[h];
+        int lr = wr == 2 ? q.na + loc[r] : loc[r], lc = wc == 2 ? q.na + loc[c] : loc[c];
+        if (lr > lc) std::swap(lr, lc);
+        ent[h].insert(ent[h].end(), {lr, lc, k});
+      }
+      if (wr == 2 && wc == 2) {
+        const int a = std::max(loc[r], loc[c]), b = std::min(loc[r], loc[c]);
+        c_src_.push_back(k);
+        c_pos_.push_back(a + b * ns_);
+      }
+    }
+  // CSC with sorted rows: a counting sort by row, then a stable one by column
+  for (int h = 0; h < 2; ++h) {
+    Part& q = *part_[h];
+    const std::vector<int>& e = ent[h];
+    const size_t nz = e.size() / 3;
+    std::vector<int> rp(q.m + 1, 0), byrow(nz);
+    for (size_t t = 0; t < nz; ++t) ++rp[e[3 * t] + 1];
+    for (int r = 0; r < q.m; ++r) rp[r + 1] += rp[r];
+    for (size_t t = 0; t < nz; ++t) byrow[rp[e[3 * t]]++] = (int)t;
+    q.p.assign(q.m + 1, 0);
+    for (size_t t = 0; t < nz; ++t) ++q.p[e[3 * t + 1] + 1];
+    for (int c = 0; c < q.m; ++c) q.p[c + 1] += q.p[c];
+    std::vector<int> next(q.p.begin(), q.p.end() - 1);
+    q.i.assign(nz, 0);
+    q.src.assign(nz, 0);
+    for (size_t u = 0; u < nz; ++u) {
+      const int t = byrow[u];
+      const int dst = next[e[3 * t + 1]]++;
+      q.i[dst] = e[3 * t];
+      q.src[dst] = e[3 * t + 2];
+    }
+    q.x.assign(nz, 0.0);
+  }
+  bool ok[2] = {false, false};
+  both(team, [&](int h) { ok[h] = part_[h]->analyze(serial); });
+  for (int h = 0; h < 2; ++h)
+    if (!ok[h]) {
+      why = part_[h]->why;
+      return false;
+    }
+  S_.assign((size_t)ns_ * ns_, 0.0);
+  rs_.assign(ns_, 0.0);
+  return true;
+}
+
+int SplitCholesky::factor(const double* Ax, Team* team, bool serial, std::string& why) {
+  both(team, [&](int h) { part_[h]->factor(Ax, serial); });
+  for (int h = 0; h < 2; ++h)
+    if (part_[h]->status != 0) {
+      why = part_[h]->why;
+      return part_[h]->status;
+    }
+  if (ns_ == 0) return 0;
+  // S = Lss_1 Lss_1' + Lss_2 Lss_2' - C (lower triangle), then S = L_S L_S'
+  const std::vector<double>&P0 = part_[0]->P, &P1 = part_[1]->P;
+  for (int j = 0; j < ns_; ++j)
+    for (int i = j; i < ns_; ++i) {
+      const size_t k = i + (size_t)j * ns_;
+      S_[k] = P0[k] + P1[k];
+    }
+  for (size_t t = 0; t < c_src_.size(); ++t) S_[c_pos_[t]] -= Ax[c_src_[t]];
+  int info = 0;
+  g_dense.potrf("L", &ns_, S_.data(), &ns_, &info, 1);
+  if (info != 0) {
+    why = info > 0 ? "the separator's Schur complement is not positive definite"
+                   : "dpotrf failed (info " + std::to_string(info) + ")";
+    return info > 0 ? 1 : -1;
+  }
+  return 0;
+}
+
+bool SplitCholesky::solve(const double* b, double* x, Team* team, bool serial, std::string& why) {
+  bool ok[2] = {false, false};
+  both(team, [&](int h) { ok[h] = part_[h]->forward(b, serial); });
+  if (!ok[0] || !ok[1]) {
+    why = "CHOLMOD solve of a subdomain failed";
+    return false;
+  }
+  if (ns_ > 0) {
+    // S x_s = f_s - B1' A11^-1 f_1 - B2' A22^-1 f_2 = f_s + Lss_1 b_1 + Lss_2 b_2
+    const std::vector<double>&g0 = part_[0]->g, &g1 = part_[1]->g;
+    for (int t = 0; t < ns_; ++t) rs_[t] = b[sep_[t]] + g0[t] + g1[t];
+    const int one = 1;
+    int info = 0;
+    g_dense.potrs("L", &ns_, &one, S_.data(), &ns_, rs_.data(), &ns_, &info, 1);
+    for (int t = 0; t < ns_; ++t) x[sep_[t]] = rs_[t];
+  }
+  both(team, [&](int h) { ok[h] = part_[h]->back(rs_.data(), x, serial); });
+  if (!ok[0] || !ok[1]) {
+    why = "CHOLMOD solve of a subdomain failed";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace detail
+}  // namespace fehost
