@@ -54,7 +54,7 @@ class LinearSolver {
   // allows, at any size and thread count (1 thread: the subdomains in turn).
   // Read at the first factor() of each pattern.
   void set_split(int mode) { split_mode_ = mode; }
-  static constexpr int kSplitMinN = 20000;
+  static constexpr int kSplitMinN = 10000;
   // the last successful factor() used the split; its separator size (0 if none)
   bool split_used() const;
   int split_separator() const;

@@ -31,7 +31,7 @@ struct OmpSerialScope {
 // whether two threads may call it at once (see linsolve_split.cpp).
 struct BlasInfo {
   bool concurrent = false;
-  bool dense = false;  // dpotrf_ / dpotrs_ / dsyrk_ / dtrmv_ found
+  bool dense = false;  // dpotrf_ / dpotrs_ / dlauum_ / dtrmv_ found
   std::string name;    // openblas_get_config() or "unknown BLAS"
 };
 const BlasInfo& blas_info();
