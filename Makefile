@@ -112,9 +112,11 @@ $(BUILD)/bin/bench_%: bench/%.cpp $(ALL_LIBS)
 # Debian packages the build, tests, benchmarks and figures need (idempotent).
 DEB_PKGS := g++ make gfortran libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev \
             libgsl-dev libsuitesparse-dev libgtest-dev libgmock-dev \
-            python3-matplotlib calculix-ccx libopenblas0-serial
-# (libopenblas0-serial: optimised BLAS behind CHOLMOD's supernodal factorisation;
-#  Debian's reference BLAS is ~10x slower)
+            python3-matplotlib calculix-ccx libopenblas0-pthread
+# (libopenblas0-pthread: optimised BLAS behind CHOLMOD's supernodal factorisation,
+#  Debian's reference BLAS is ~10x slower; the pthreads build because two
+#  threads factorise at once and Debian's serial build is not safe for that,
+#  fehost/README.md "Two subdomains at once"; fehost sets it to one thread)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 deps:
 	$(SUDO) apt-get update -qq

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <mutex>
 
 #include "fehost/team.hpp"
 
@@ -29,6 +30,8 @@ struct Dense {
   trmv_fn trmv = nullptr;
 };
 Dense g_dense;
+
+std::mutex g_metis;  // see Part::analyze
 
 // A separator larger than this (or than n / 4) is not worth a dense S.
 constexpr int kMaxSeparator = 2000;
@@ -195,7 +198,15 @@ struct SplitCholesky::Part {
       Aii.nzmax = p[na];
       Aii.xtype = CHOLMOD_PATTERN;
       std::vector<int> w(na, 0);
-      if (na < 1000 || cholmod_bisect(&Aii, nullptr, 0, 1, w.data(), &cc) < 0) std::fill(w.begin(), w.end(), 0);
+      long nsep = -1;
+      if (na >= 1000) {
+        // METIS draws from one random-number state for the whole process:
+        // two bisections at once interleave it (and race on it), and the
+        // orderings, so x, would depend on the thread timing
+        std::lock_guard<std::mutex> g(g_metis);
+        nsep = cholmod_bisect(&Aii, nullptr, 0, 1, w.data(), &cc);
+      }
+      if (nsep < 0) std::fill(w.begin(), w.end(), 0);
       for (int k = 0; k < na; ++k) cmember[k] = w[k] == 2 ? 1 : 0;
     }
     perm.assign(m, 0);
@@ -351,6 +362,7 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
     K.sorted = 1;
     K.packed = 1;
     OmpSerialScope scope(serial);
+    std::lock_guard<std::mutex> g(g_metis);
     const long nsep = cholmod_bisect(&K, nullptr, 0, 1, where.data(), &part_[0]->cc);
     if (nsep < 0) {
       why = "bisection failed (status " + std::to_string(part_[0]->cc.status) + ")";
