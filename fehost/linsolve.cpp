@@ -283,6 +283,11 @@ void LinearSolver::mirror_pattern() {
     }
 }
 
+int LinearSolver::default_split_mode() {
+  const char* e = std::getenv("FEHOST_SPLIT");
+  return e && *e ? (std::atoi(e) > 0 ? 1 : 0) : -1;
+}
+
 bool LinearSolver::split_wanted() const {
   if (split_mode_ == 0) return false;
   if (split_mode_ > 0) return true;

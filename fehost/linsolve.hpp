@@ -52,7 +52,8 @@ class LinearSolver {
   void set_threads(int n) { threads_ = n < 1 ? 1 : n; }
   // -1 (default) as above; 0 never split; 1 split whenever the pattern
   // allows, at any size and thread count (1 thread: the subdomains in turn).
-  // Read at the first factor() of each pattern.
+  // Read at the first factor() of each pattern.  The environment variable
+  // FEHOST_SPLIT=0 / 1, if set, gives the default (for whole runs, checks).
   void set_split(int mode) { split_mode_ = mode; }
   static constexpr int kSplitMinN = 10000;
   // the last successful factor() used the split; its separator size (0 if none)
@@ -81,7 +82,8 @@ class LinearSolver {
   std::string why_;
   double lnz_ = 0, flops_ = 0;
   bool serial_ = default_serial_cholmod();
-  int threads_ = 1, split_mode_ = -1;
+  int threads_ = 1, split_mode_ = default_split_mode();
+  static int default_split_mode();
   std::string split_why_;
 };
 
