@@ -61,6 +61,28 @@ void both(Team* team, F&& f) {
   }
 }
 
+// CSC with sorted rows from (row, column, source) triples: a counting sort
+// by row, then a stable one by column.
+void sorted_csc(int m, const std::vector<int>& e, std::vector<int>& p, std::vector<int>& i, std::vector<int>& src) {
+  const size_t nz = e.size() / 3;
+  std::vector<int> rp(m + 1, 0), byrow(nz);
+  for (size_t t = 0; t < nz; ++t) ++rp[e[3 * t] + 1];
+  for (int r = 0; r < m; ++r) rp[r + 1] += rp[r];
+  for (size_t t = 0; t < nz; ++t) byrow[rp[e[3 * t]]++] = (int)t;
+  p.assign(m + 1, 0);
+  for (size_t t = 0; t < nz; ++t) ++p[e[3 * t + 1] + 1];
+  for (int c = 0; c < m; ++c) p[c + 1] += p[c];
+  std::vector<int> next(p.begin(), p.end() - 1);
+  i.assign(nz, 0);
+  src.assign(nz, 0);
+  for (size_t u = 0; u < nz; ++u) {
+    const int t = byrow[u];
+    const int dst = next[e[3 * t + 1]]++;
+    i[dst] = e[3 * t];
+    src[dst] = e[3 * t + 2];
+  }
+}
+
 // Connected components of the graph of K (entries read in both directions),
 // the largest first, each to the lighter side: true if both sides get n / 8.
 bool split_components(int n, const int* Ap, const int* Ai, std::vector<int>& where) {
@@ -133,7 +155,9 @@ const BlasInfo& blas_info() {
 }
 
 // One subdomain: M = [A_ii B_i; B_i' C] in local numbering (interior dofs
-// ascending, then the separator in sep_ order), its upper triangle in CSC.
+// ascending, then the separator in sep_ order), its upper triangle in CSC;
+// after analyze() permuted by perm (position k holds local dof perm[k]),
+// its lower triangle.
 struct SplitCholesky::Part {
   int na = 0, m = 0, ns = 0;
   std::vector<int> glob;  // local -> global dof
@@ -220,17 +244,33 @@ struct SplitCholesky::Part {
         return false;
       }
     for (int k = na; k < m; ++k) perm[k] = k;  // the separator in sep_ order: both Lss alike
+    // M itself permuted, its lower triangle: with the natural ordering
+    // CHOLMOD's supernodal factorisation reads it as it is (an upper
+    // triangle or a permutation costs a transpose in every factorisation)
+    {
+      std::vector<int> ip(m), e;
+      for (int k = 0; k < m; ++k) ip[perm[k]] = k;
+      e.reserve(3 * i.size());
+      for (int c = 0; c < m; ++c)
+        for (int k = p[c]; k < p[c + 1]; ++k) {
+          const int a = ip[i[k]], b = ip[c];
+          e.insert(e.end(), {std::max(a, b), std::min(a, b), src[k]});
+        }
+      sorted_csc(m, e, p, i, src);
+      A.p = p.data();
+      A.i = i.data();
+      A.stype = -1;
+    }
     cc.nmethods = 1;
-    cc.method[0].ordering = CHOLMOD_GIVEN;
+    cc.method[0].ordering = CHOLMOD_NATURAL;
     cc.postorder = 0;  // keeps the separator last
-    L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &cc);
+    L = cholmod_analyze(&A, &cc);
     if (!L || !L->is_super) {
       why = "CHOLMOD analysis of a subdomain failed (status " + std::to_string(cc.status) + ")";
       return false;
     }
-    const int* lp = static_cast<const int*>(L->Perm);
-    if (!std::equal(perm.begin(), perm.end(), lp)) {
-      why = "CHOLMOD changed the given ordering";
+    if (L->ordering != CHOLMOD_NATURAL) {
+      why = "CHOLMOD changed the natural ordering";
       return false;
     }
     lss.assign((size_t)ns * ns, 0.0);
@@ -426,28 +466,10 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
         c_pos_.push_back(a + b * ns_);
       }
     }
-  // CSC with sorted rows: a counting sort by row, then a stable one by column
   for (int h = 0; h < 2; ++h) {
     Part& q = *part_[h];
-    const std::vector<int>& e = ent[h];
-    const size_t nz = e.size() / 3;
-    std::vector<int> rp(q.m + 1, 0), byrow(nz);
-    for (size_t t = 0; t < nz; ++t) ++rp[e[3 * t] + 1];
-    for (int r = 0; r < q.m; ++r) rp[r + 1] += rp[r];
-    for (size_t t = 0; t < nz; ++t) byrow[rp[e[3 * t]]++] = (int)t;
-    q.p.assign(q.m + 1, 0);
-    for (size_t t = 0; t < nz; ++t) ++q.p[e[3 * t + 1] + 1];
-    for (int c = 0; c < q.m; ++c) q.p[c + 1] += q.p[c];
-    std::vector<int> next(q.p.begin(), q.p.end() - 1);
-    q.i.assign(nz, 0);
-    q.src.assign(nz, 0);
-    for (size_t u = 0; u < nz; ++u) {
-      const int t = byrow[u];
-      const int dst = next[e[3 * t + 1]]++;
-      q.i[dst] = e[3 * t];
-      q.src[dst] = e[3 * t + 2];
-    }
-    q.x.assign(nz, 0.0);
+    sorted_csc(q.m, ent[h], q.p, q.i, q.src);
+    q.x.assign(q.src.size(), 0.0);
   }
   bool ok[2] = {false, false};
   both(team, [&](int h) { ok[h] = part_[h]->analyze(serial); });
