@@ -39,8 +39,8 @@ class LinearSolver {
   // threads): > 0 shows that fehost's GOMP_parallel interposes libgomp's.
   static long plain_regions();
 
-  // Threads for factor() / solve() (default 1).  With 2 or more, n >=
-  // kSplitMinN and a BLAS that two threads may call at once (concurrent_blas)
+  // Threads for factor() / solve() (default 1).  With 2 or more, n in
+  // [kSplitMinN, kSplitMaxN] and a BLAS that two threads may call at once (concurrent_blas)
   // factor() splits the SPD tangent: partition, orderings and analyses once
   // per pattern (at its first symmetric factor()), the numerical work per
   // factor() on two threads.  The split's x does not depend on the thread
@@ -49,20 +49,27 @@ class LinearSolver {
   // partition, separator too large) or fails (a subdomain or the Schur
   // complement not positive definite) factor() goes on as without it:
   // CHOLMOD on the whole matrix, then UMFPACK; split_why() says why.
+  // The split runs on a team of 2 of the solver's own (fehost::Team, idle
+  // between calls); used() says "cholmod" for it too.
   void set_threads(int n) { threads_ = n < 1 ? 1 : n; }
   // -1 (default) as above; 0 never split; 1 split whenever the pattern
-  // allows, at any size and thread count (1 thread: the subdomains in turn).
+  // allows, at any size and thread count (one thread, or a BLAS that is not
+  // safe for two: the subdomains in turn).
   // Read at the first factor() of each pattern.  The environment variable
   // FEHOST_SPLIT=0 / 1, if set, gives the default (for whole runs, checks).
   void set_split(int mode) { split_mode_ = mode; }
-  static constexpr int kSplitMinN = 10000;
+  // automatic split from kSplitMinN to kSplitMaxN equations (above it the
+  // single factor's METIS ordering beats the split's CAMD-ordered halves:
+  // 999 698 equations, 31 vs 52 Gflop, 2.24 vs 2.37 s a factorisation)
+  static constexpr int kSplitMinN = 10000, kSplitMaxN = 300000;
   // the last successful factor() used the split; its separator size (0 if none)
   bool split_used() const;
   int split_separator() const;
   const std::string& split_why() const { return split_why_; }
-  // the BLAS CHOLMOD calls: OpenBLAS's pthreads build (set to one thread of
-  // its own) or a BLAS without shared buffers; not OpenBLAS's serial build
-  // without USE_LOCKING (Debian's libopenblas0-serial)
+  // the BLAS CHOLMOD calls may be called by two threads at once: OpenBLAS's
+  // pthreads build or a BLAS that is not OpenBLAS; not OpenBLAS's serial build
+  // without USE_LOCKING (Debian's libopenblas0-serial) nor its OpenMP build.
+  // The first LinearSolver sets OpenBLAS to one thread, process-wide.
   static bool concurrent_blas();
   static std::string blas_name();
 
