@@ -36,6 +36,24 @@ std::mutex g_metis;  // see Part::analyze
 // A separator larger than this (or than n / 4) is not worth a dense S.
 constexpr int kMaxSeparator = 2000;
 
+// CHOLMOD's view of an n x n CSC matrix (rows sorted) read by its upper
+// triangle; x null: the pattern only.
+cholmod_sparse csc_view(int n, int* p, int* i, double* x) {
+  cholmod_sparse A{};
+  A.nrow = A.ncol = n;
+  A.nzmax = p[n];
+  A.p = p;
+  A.i = i;
+  A.x = x;
+  A.stype = 1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = x ? CHOLMOD_REAL : CHOLMOD_PATTERN;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  return A;
+}
+
 cholmod_dense dense_view(double* x, int n) {
   cholmod_dense B{};
   B.nrow = n;
@@ -197,18 +215,7 @@ struct SplitCholesky::Part {
 
   // CAMD ordering (separator last) and CHOLMOD's supernodal analysis with it
   bool analyze(bool serial) {
-    std::memset(&A, 0, sizeof A);
-    A.nrow = A.ncol = m;
-    A.nzmax = p[m];
-    A.p = p.data();
-    A.i = i.data();
-    A.x = x.data();
-    A.stype = 1;
-    A.itype = CHOLMOD_INT;
-    A.xtype = CHOLMOD_REAL;
-    A.dtype = CHOLMOD_DOUBLE;
-    A.sorted = 1;
-    A.packed = 1;
+    A = csc_view(m, p.data(), i.data(), x.data());
     OmpSerialScope scope(serial);
     // CAMD with constraint sets: the interior's halves (METIS bisection of
     // A_ii), then its sub-separator, then the separator.  10 % fewer flops
@@ -390,17 +397,7 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
   // make two balanced sides (an empty separator), else METIS's bisection
   std::vector<int> where(n);
   if (!split_components(n, Ap, Ai, where)) {
-    cholmod_sparse K{};
-    K.nrow = K.ncol = n;
-    K.nzmax = Ap[n];
-    K.p = const_cast<int*>(Ap);
-    K.i = const_cast<int*>(Ai);
-    K.stype = 1;
-    K.itype = CHOLMOD_INT;
-    K.xtype = CHOLMOD_PATTERN;
-    K.dtype = CHOLMOD_DOUBLE;
-    K.sorted = 1;
-    K.packed = 1;
+    cholmod_sparse K = csc_view(n, const_cast<int*>(Ap), const_cast<int*>(Ai), nullptr);
     OmpSerialScope scope(serial);
     std::lock_guard<std::mutex> g(g_metis);
     const long nsep = cholmod_bisect(&K, nullptr, 0, 1, where.data(), &part_[0]->cc);
