@@ -2,8 +2,9 @@
 !     T3, finite-strain J2 plasticity (Sabel et al. 2017, eqs. 13-30).
 !     Copy into FEAPpv's user/ folder and link the C++ core
 !     (libpfem_elmt, see elmt/README.md).  The element mathematics is
-!     the C ABI of elmt/pfem_elmt.h (isw 3 / 6: pfem_t3_j2_feap); this
-!     shim only moves data in FEAP's protocol.
+!     the C ABI of elmt/pfem_elmt.h (isw 3 / 6: pfem_t3_j2_feap, isw 8:
+!     pfem_t3_j2_project_feap); this shim only moves data in FEAP's
+!     protocol.
 !
 !     Material record (isw = 1, one dinput record): E nu sigma_iy k m
 !       stored in d(1..5); sigma_y = sigma_iy + k psi^m (eq. 22)
@@ -70,13 +71,14 @@
           real(c_double), intent(out) :: gp(11)
         end subroutine pfem_t3_gp_history
 
-        subroutine pfem_t3_project(xe,ue,nq,q,w,pq)
-     &      bind(C, name='pfem_t3_project')
+        integer(c_int) function pfem_t3_j2_project_feap(mp,xe,ue,h1,
+     &      h3,nen,w,pq) bind(C, name='pfem_t3_j2_project_feap')
           import :: c_int, c_double
-          real(c_double), intent(in)  :: xe(6), ue(6), q(*)
-          integer(c_int), value       :: nq
-          real(c_double), intent(out) :: w(3), pq(*)
-        end subroutine pfem_t3_project
+          real(c_double), intent(in)    :: mp(5), xe(6), ue(6), h1(6)
+          real(c_double), intent(in)    :: h3(5)
+          integer(c_int), value         :: nen
+          real(c_double), intent(inout) :: w(*), pq(*)
+        end function pfem_t3_j2_project_feap
       end interface
 
 !     Sizes and codes of elmt/pfem_elmt.h
@@ -93,7 +95,7 @@
       integer       a, i, ierc
       integer*8     kk
       real (kind=8) td(5), xe(6), ue(6), gpn(11), gp(11), pe(6)
-      real (kind=8) nodal(33), q(nproj), w(3), pq(3*nproj), area
+      real (kind=8) nodal(33), area
       real (kind=8), target :: sg(4)
       character(kind=c_char) msg(160)
       character*160 line
@@ -197,7 +199,7 @@
         endif
         if(ierc.ne.0) call pfem01_err(ierc,isw)
 
-      elseif(isw.eq.4 .or. isw.eq.8) then
+      elseif(isw.eq.4) then
 
 !       Gauss-point state at t_n: F_old (nh3), Fp_n and psi_n (nh1)
         do i = 0,4
@@ -209,35 +211,23 @@
         ierc = pfem_t3_j2(d,xe,ue,gpn,gp,c_null_ptr,pe,c_loc(sg))
         if(ierc.ne.0) call pfem01_err(ierc,isw)
 
-        if(isw.eq.4) then
-
-          mct = mct - 1
-          if(mct.le.0) then
-            write(iow,2001)
-            if(ior.lt.0) write(*,2001)
-            mct = 50
-          endif
-          write(iow,2002) n_el, ma, (sg(i),i=1,4), gp(11)
-          if(ior.lt.0) write(*,2002) n_el, ma, (sg(i),i=1,4), gp(11)
-
-        else
-
-!         isw = 8: Gauss-point values of pfem_elmt.h, PFEM_NPROJ
-          do i = 1,nhist
-            q(i) = gp(i)
-          end do
-          do i = 1,4
-            q(nhist+i) = sg(i)
-          end do
-          q(16) = sqrt(gp(6)**2 + gp(7)**2 + gp(8)**2 + gp(9)**2
-     &               + gp(10)**2)
-          q(17) = sqrt(0.5d0*((sg(1)-sg(2))**2 + (sg(2)-sg(3))**2
-     &               + (sg(3)-sg(1))**2) + 3.0d0*sg(4)**2)
-          call pfem_t3_project(xe,ue,nproj,q,w,pq)
-          call pfem01_proj(p,s,nen,w,pq,nproj)
-          iste = nproj
-
+        mct = mct - 1
+        if(mct.le.0) then
+          write(iow,2001)
+          if(ior.lt.0) write(*,2001)
+          mct = 50
         endif
+        write(iow,2002) n_el, ma, (sg(i),i=1,4), gp(11)
+        if(ior.lt.0) write(*,2002) n_el, ma, (sg(i),i=1,4), gp(11)
+
+      elseif(isw.eq.8) then
+
+!       Lumped projection of the PFEM_NPROJ Gauss-point values (eqs.
+!       26-30): weights to p(1..3), integrals to s(nen,*);
+!       elmt/t3.cpp, pfem_t3_j2_project_feap
+        ierc = pfem_t3_j2_project_feap(d,xe,ue,hr(nh1),hr(nh3),nen,p,s)
+        if(ierc.ne.0) call pfem01_err(ierc,isw)
+        iste = nproj
 
       endif
 
@@ -258,20 +248,6 @@
      &   ' (inverted or degenerate)')
 
       end subroutine elmt01
-
-!     FEAPpv projection arrays of one element: weights in p(1..3), the
-!     integrals of component c in s(a,c) with leading dimension nen.
-      subroutine pfem01_proj(p,s,nen,w,pq,nq)
-      implicit  none
-      integer       nen, nq, a, c
-      real (kind=8) p(*), s(nen,*), w(3), pq(nq,3)
-      do a = 1,3
-        p(a) = p(a) + w(a)
-        do c = 1,nq
-          s(a,c) = s(a,c) + pq(c,a)
-        end do
-      end do
-      end subroutine pfem01_proj
 
 !     Report the first element failure to the host through /pfemer/.
       subroutine pfem01_err(code,isw)

@@ -97,6 +97,15 @@ int pfem_t3_j2_feap(const pfem_j2_params *mp, const double xe[6], const double u
                     const double *h3, double *h2, double ctan1, int want_s, int ndf, int nst, double *s,
                     double *p);
 
+/* isw 8 of USER 1 in FEAP's terms: the lumped projection (eqs. 26-30) of the
+ * PFEM_NPROJ Gauss-point values at t_n+1 (the history record of pfem_t3_j2,
+ * sigma11 22 33 12, |Fp|, von Mises) from h1 (Fp_n, psi_n) and h3 (F_old) as
+ * pfem_t3_j2_feap reads them.  Adds the weights to w[a] and the integrals to
+ * P[a + nen c] (FEAPpv's p and s(nen, *)).  On failure it projects the values
+ * pfem_t3_j2 leaves (the t_n state, zero stress) and returns the error code. */
+int pfem_t3_j2_project_feap(const pfem_j2_params *mp, const double xe[6], const double ue[6],
+                            const double *h1, const double *h3, int nen, double *w, double *P);
+
 /* Lumped L2 projection contributions of one T3, eqs. (26)-(30):
  *  w[a]          = int N_a dv                  (lumped M_aa, eq. 30)
  *  P[c + nq*a]   = int N_a q_c dv              (eq. 28)

@@ -159,8 +159,6 @@ int pfem_t3_j2(const pfem_j2_params* mp, const double xl[6], const double ul[6],
   return 0;
 }
 
-// Eqs. (28), (30) with the one-point rule: int N_a f dv = f a / 3 for the
-// Gauss-point value f.  Degenerate or inverted elements contribute nothing.
 int pfem_t3_j2_feap(const pfem_j2_params* mp, const double xe[6], const double ue[6], const double* h1,
                     const double* h3, double* h2, double ctan1, int want_s, int ndf, int nst, double* s,
                     double* p) {
@@ -180,6 +178,30 @@ int pfem_t3_j2_feap(const pfem_j2_params* mp, const double xe[6], const double u
   return err;
 }
 
+int pfem_t3_j2_project_feap(const pfem_j2_params* mp, const double xe[6], const double ue[6], const double* h1,
+                            const double* h3, int nen, double* w, double* P) {
+  double gpn[PFEM_NHIST], gp[PFEM_NHIST], pe[6], sg[4], q[PFEM_NPROJ], wl[3], pq[3 * PFEM_NPROJ];
+  for (int i = 0; i < 5; ++i) gpn[i] = h3[i];
+  for (int i = 0; i < 6; ++i) gpn[5 + i] = h1[i];
+  const int err = pfem_t3_j2(mp, xe, ue, gpn, gp, nullptr, pe, sg);
+  for (int i = 0; i < PFEM_NHIST; ++i) q[i] = gp[i];
+  for (int i = 0; i < 4; ++i) q[PFEM_NHIST + i] = sg[i];
+  double fp2 = 0;
+  for (int i = 5; i < 10; ++i) fp2 += gp[i] * gp[i];
+  q[15] = std::sqrt(fp2);  // |Fp| (Frobenius)
+  q[16] = std::sqrt(0.5 * ((sg[0] - sg[1]) * (sg[0] - sg[1]) + (sg[1] - sg[2]) * (sg[1] - sg[2]) +
+                           (sg[2] - sg[0]) * (sg[2] - sg[0])) +
+                    3.0 * sg[3] * sg[3]);  // von Mises
+  pfem_t3_project(xe, ue, PFEM_NPROJ, q, wl, pq);
+  for (int a = 0; a < 3; ++a) {
+    w[a] += wl[a];
+    for (int c = 0; c < PFEM_NPROJ; ++c) P[a + (size_t)nen * c] += pq[c + PFEM_NPROJ * a];
+  }
+  return err;
+}
+
+// Eqs. (28), (30) with the one-point rule: int N_a f dv = f a / 3 for the
+// Gauss-point value f.  Degenerate or inverted elements contribute nothing.
 void pfem_t3_project(const double xl[6], const double ul[6], int nq, const double q[],
                      double w[3], double P[]) {
   Vec2 x[3];

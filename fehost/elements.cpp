@@ -22,16 +22,27 @@ namespace {
 
 #ifdef FEHOST_HAVE_ELMT01
 // USER 1 (elmt/elmt01.f): its gather, then pfem_t3_j2_feap as the shim calls it.
-int native01(const double* d, const double* ul, const double* xl, const double* h1, const double* h3, double* h2,
-             double ctan1, int isw, int ndf, int ndm, int nen, double* s, double* p) {
-  double xe[6], ue[6];
+void gather01(const double* ul, const double* xl, int ndf, int ndm, double xe[6], double ue[6]) {
   for (int a = 0; a < 3; ++a)
     for (int i = 0; i < 2; ++i) {
       xe[2 * a + i] = xl[i + ndm * a];
       ue[2 * a + i] = ul[i + ndf * a];
     }
+}
+int native01(const double* d, const double* ul, const double* xl, const double* h1, const double* h3, double* h2,
+             double ctan1, int isw, int ndf, int ndm, int nen, double* s, double* p) {
+  double xe[6], ue[6];
+  gather01(ul, xl, ndf, ndm, xe, ue);
   return pfem_t3_j2_feap(reinterpret_cast<const pfem_j2_params*>(d), xe, ue, h1, h3, h2, ctan1, isw == 3, ndf,
                          ndf * nen, s, p);
+}
+// USER 1's isw 8: pfem_t3_j2_project_feap as the shim calls it.
+int project01(const double* d, const double* ul, const double* xl, const double* h1, const double* h3, int ndf,
+              int ndm, int nen, double* p, double* s, int* iste) {
+  double xe[6], ue[6];
+  gather01(ul, xl, ndf, ndm, xe, ue);
+  *iste = PFEM_NPROJ;
+  return pfem_t3_j2_project_feap(reinterpret_cast<const pfem_j2_params*>(d), xe, ue, h1, h3, nen, p, s);
 }
 #endif
 feap_elmt_fn builtin(int n) {
@@ -99,6 +110,14 @@ native_elmt_fn ElementLibrary::native(int n) const {
   if (origin(n) != "built-in") return nullptr;
 #ifdef FEHOST_HAVE_ELMT01
   if (n == 1) return &native01;
+#endif
+  return nullptr;
+}
+
+native_proj_fn ElementLibrary::native_projection(int n) const {
+  if (origin(n) != "built-in") return nullptr;
+#ifdef FEHOST_HAVE_ELMT01
+  if (n == 1) return &project01;
 #endif
   return nullptr;
 }

@@ -18,6 +18,12 @@ using native_elmt_fn = int (*)(const double* d, const double* ul, const double* 
                                const double* h3, double* h2, double ctan1, int isw, int ndf, int ndm, int nen,
                                double* s, double* p);
 
+// An element's isw 8 likewise: adds the lumped weights to p (nen) and the
+// integrals of component c to s[a + nen c], sets iste (the components);
+// returns 0 or the element's error code (its projection is added even then).
+using native_proj_fn = int (*)(const double* d, const double* ul, const double* xl, const double* h1,
+                               const double* h3, int ndf, int ndm, int nen, double* p, double* s, int* iste);
+
 class ElementLibrary {
  public:
   ElementLibrary() = default;
@@ -35,6 +41,7 @@ class ElementLibrary {
   // The reentrant form of USER n's isw 3 / 6, when USER n is a built-in that
   // has one (else nullptr): safe on several threads at once.
   native_elmt_fn native(int n) const;
+  native_proj_fn native_projection(int n) const;  // its isw 8, the same way
 
  private:
   std::vector<void*> handles_;

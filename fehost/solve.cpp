@@ -174,9 +174,11 @@ class Host {
   // the caller.
   static constexpr int kMaxChunks = 32, kMinChunked = 2048;
   std::vector<native_elmt_fn> native_;  // per material
+  std::vector<native_proj_fn> nproj_;   // per material, isw 8
   std::vector<int> chunk_;              // chunk bounds (chunks + 1); empty: no chunks
   struct Scratch {
     std::vector<double> ul, xl, s, p, duc;
+    std::vector<double> pw, ps;  // isw 8: weights (nen), integrals (nen x kMaxProj)
   };
   std::vector<Scratch> scratch_;        // per thread
   std::unique_ptr<Team> team_;
@@ -419,10 +421,14 @@ class Host {
 
   void setup_chunks() {
     native_.assign(dk_.nummat, nullptr);
+    nproj_.assign(dk_.nummat, nullptr);
     chunk_.clear();
     if (!opt_.native_elements) return;
     for (int m = 0; m < dk_.nummat; ++m)
-      if (dk_.mats[m].defined) native_[m] = lib_.native(dk_.mats[m].user);
+      if (dk_.mats[m].defined) {
+        native_[m] = lib_.native(dk_.mats[m].user);
+        if (native_[m]) nproj_[m] = lib_.native_projection(dk_.mats[m].user);
+      }
     long count = 0;
     for (int e = 0; e < numel_; ++e) count += native_[dk_.mat[e] - 1] != nullptr;
     if (count < kMinChunked) return;
@@ -456,6 +462,8 @@ class Host {
       w.s.assign((size_t)nst_ * nst_, 0.0);
       w.p.assign(nst_, 0.0);
       w.duc.assign(nst_, 0.0);
+      w.pw.assign(nen_, 0.0);
+      w.ps.assign((size_t)nen_ * kMaxProj, 0.0);
     }
     if (n > 1) team_ = std::make_unique<Team>(n);
     res_.element_chunks = (int)chunk_.size() - 1;
@@ -1283,10 +1291,11 @@ class Host {
     prstrs_.ner = 0;
     double* dt = proj_.data();
     double* st = proj_.data() + numnp_;
-    int nstr = 0;
+    const bool chunked = !chunk_.empty();
+    int nstr = chunked ? project_chunks(dt, st) : 0;
     for (int e = 0; e < numel_; ++e) {
       const int m = dk_.mat[e] - 1;
-      if (pstyp_[m] <= 0) continue;
+      if (pstyp_[m] <= 0 || (chunked && nproj_[m])) continue;
       pfemer_.ierr = 0;
       strnum_.iste = 0;
       call(e, 8);
@@ -1303,6 +1312,47 @@ class Host {
         for (int c = 0; c < npstr_; ++c) nodal_[(size_t)c * numnp_ + n] = st[n + (size_t)numnp_ * c] / dt[n];
     proj_current_ = true;
     if (proj_names_.empty()) proj_names_ = projection_names(npstr_);
+  }
+
+  // The elements with a native isw 8 in the chunks of assemble_chunks: a
+  // phase's chunks add to disjoint nodes, so the sums do not depend on the
+  // number of threads.  Returns the most components an element projected.
+  int project_chunks(double* dt, double* st) {
+    const int nchunks = (int)chunk_.size() - 1;
+    std::vector<int> iste_max(nchunks, 0);
+    std::vector<long> calls(nchunks, 0);
+    auto chunk = [&](int c, Scratch& w) {
+      int most = 0;
+      long n = 0;
+      for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
+        const int m = dk_.mat[e] - 1;
+        if (pstyp_[m] <= 0 || !nproj_[m]) continue;
+        gather(e, w.ul.data(), w.xl.data());
+        std::fill(w.pw.begin(), w.pw.end(), 0.0);
+        std::fill(w.ps.begin(), w.ps.end(), 0.0);
+        double* h1 = heap_.data() + hoff_[e];
+        int iste = 0;
+        nproj_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], ndf_, ndm_, nen_, w.pw.data(),
+                  w.ps.data(), &iste);  // a failure projects its fallback state, as the protocol pass does
+        ++n;
+        most = std::max(most, iste);
+        feap_seproj(w.pw.data(), w.ps.data(), &dk_.ix[(size_t)nen_ * e], nen_, nen_, numnp_, iste, dt, st);
+      }
+      iste_max[c] = most;
+      calls[c] = n;
+    };
+    for (int phase = 0; phase < 2; ++phase) {
+      std::atomic<int> next{phase};
+      const auto job = [&](int t) {
+        for (int c; (c = next.fetch_add(2)) < nchunks;) chunk(c, scratch_[t]);
+      };
+      if (team_)
+        team_->run(job);
+      else
+        job(0);
+    }
+    for (long n : calls) res_.timing.element_calls += n;
+    return *std::max_element(iste_max.begin(), iste_max.end());
   }
 
   std::vector<std::string> projection_names(int n) const {
