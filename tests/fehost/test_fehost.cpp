@@ -513,19 +513,10 @@ TEST(FehostSolver, CholmodSerialAndTeamAgree) {
   EXPECT_LE((a.u - c.u).cwiseAbs().maxCoeff(), 1e-12 * a.u.cwiseAbs().maxCoeff());
 }
 
-// Element passes in chunks on several threads (USER 1, 2 400 elements): the
-// same iterates bit for bit whatever the number of threads, and the same as
-// FEAP's protocol in element order to rounding.
-TEST(FehostElementPasses, ThreadsGiveIdenticalIteratesAndAgreeWithTheProtocol) {
-  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
-  const Block b = make_block(40, 30, 4.0, 3.0, 0.3);
-  DeckSpec s;
-  tension_bcs(b, 0.03, s, true);
-  s.batch = time_loop(2, 0.5, 25, "    LINE,,0.8\n");
-  s.after = kRamp;
-  const fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "threads.inp");
-  fehost::RunOptions o = quiet_opts(false);
-  fehost::RunResult r[4];
+namespace {
+// r[1..3]: the deck on 1, 2 and 3 threads (the chunked passes); r[0]: every
+// element through FEAP's protocol in element order.
+void solve_threads_and_protocol(const fehost::Deck& d, fehost::RunOptions o, fehost::RunResult r[4]) {
   for (int t = 1; t <= 3; ++t) {
     o.threads = t;
     r[t] = fehost::solve(d, o);
@@ -537,6 +528,23 @@ TEST(FehostElementPasses, ThreadsGiveIdenticalIteratesAndAgreeWithTheProtocol) {
   r[0] = fehost::solve(d, o);
   ASSERT_TRUE(r[0].ok) << r[0].message;
   EXPECT_EQ(r[0].element_chunks, 0);
+}
+}  // namespace
+
+// Element passes in chunks on several threads (USER 1, 2 400 elements): the
+// same iterates bit for bit whatever the number of threads, and the same as
+// FEAP's protocol in element order to rounding.
+TEST(FehostElementPasses, ThreadsGiveIdenticalIteratesAndAgreeWithTheProtocol) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(40, 30, 4.0, 3.0, 0.3);
+  DeckSpec s;
+  tension_bcs(b, 0.03, s, true);
+  s.batch = time_loop(2, 0.5, 25, "    LINE,,0.8\n");
+  s.after = kRamp;
+  const fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "threads.inp");
+  fehost::RunResult r[4];
+  solve_threads_and_protocol(d, quiet_opts(false), r);
+  if (HasFatalFailure()) return;
   const double umax = r[0].u.cwiseAbs().maxCoeff();
   ASSERT_GT(r[0].nodal.cwiseAbs().maxCoeff(), 0);
   for (int t = 2; t <= 3; ++t) {
@@ -577,17 +585,9 @@ TEST(FehostElementPasses, MixedNativeAndProtocolElementsZeroTheWholeMatrix) {
   }
   ASSERT_EQ(changed, 80);
   const fehost::Deck d = fehost::parse_deck_string(text, "mixed.inp");
-  fehost::RunOptions o = quiet_opts(true);
   fehost::RunResult r[4];
-  for (int t = 1; t <= 3; ++t) {
-    o.threads = t;
-    r[t] = fehost::solve(d, o);
-    ASSERT_TRUE(r[t].ok) << r[t].message;
-    EXPECT_GT(r[t].element_chunks, 0) << "the chunked passes were not used";
-  }
-  o.native_elements = false;
-  r[0] = fehost::solve(d, o);
-  ASSERT_TRUE(r[0].ok) << r[0].message;
+  solve_threads_and_protocol(d, quiet_opts(true), r);
+  if (HasFatalFailure()) return;
   for (int t = 2; t <= 3; ++t) {
     EXPECT_TRUE(r[t].u == r[1].u) << t << " threads";
     EXPECT_EQ(r[t].newton_iterations, r[1].newton_iterations);
