@@ -464,7 +464,7 @@ class Host {
     long count = 0;
     for (int e = 0; e < numel_; ++e) count += native_[dk_.mat[e] - 1] != nullptr;
     if (count < kMinChunked) return;
-    // as many chunks as keep each phase's node ranges apart (32, 16 or 8):
+    // as many chunks as keep each parity's node ranges apart (32, 16 or 8):
     // more chunks balance the threads' work (plastic elements cost more)
     for (int k = kMaxChunks; k >= 8 && chunk_.empty(); k /= 2) {
       std::vector<int> bound(k + 1), lo(k, numnp_), hi(k, -1);
