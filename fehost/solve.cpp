@@ -755,6 +755,30 @@ class Host {
     return 0;
   }
 
+  // chunk(c, scratch) for every chunk, on the team: one queue, first come
+  // first served, chunks 0, 2, 4, ..., then 1, 3, 5, ...; an odd chunk starts
+  // once the even chunks whose node ranges meet its own are done.
+  template <class F>
+  void run_chunks(F&& chunk) {
+    const int nchunks = (int)chunk_.size() - 1;
+    const long pass = ++pass_no_;
+    const int neven = (nchunks + 1) / 2;
+    std::atomic<int> next{0};
+    const auto job = [&](int t) {
+      for (int i; (i = next.fetch_add(1)) < nchunks;) {
+        const int c = i < neven ? 2 * i : 2 * (i - neven) + 1;
+        for (int q = chunk_wait_off_[c]; q < chunk_wait_off_[c + 1]; ++q)
+          while (chunk_done_[chunk_wait_[q]].load(std::memory_order_acquire) != pass) std::this_thread::yield();
+        chunk(c, scratch_[t]);
+        chunk_done_[c].store(pass, std::memory_order_release);
+      }
+    };
+    if (team_)
+      team_->run(job);
+    else
+      job(0);
+  }
+
   // The chunks of assemble(): returns 0 or the code of the failed element of
   // lowest number (fail_el_, fail_code_).
   int assemble_chunks(int isw, bool bc_correction, double& fs) {
@@ -768,11 +792,8 @@ class Host {
     std::vector<Part> part(nchunks);
     const bool tang = isw == 3;
     const double ctan1 = eltran_.ctan[0];
-    const long pass = ++pass_no_;
     auto chunk = [&](int c, Scratch& w) {
       Part r;  // on this thread's stack: the parts of two threads share cache lines
-      for (int q = chunk_wait_off_[c]; q < chunk_wait_off_[c + 1]; ++q)
-        while (chunk_done_[chunk_wait_[q]].load(std::memory_order_acquire) != pass) std::this_thread::yield();
       if (tang) zero_columns(&chunk_zero_[2 * chunk_zero_off_[c]], chunk_zero_off_[c + 1] - chunk_zero_off_[c]);
       for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
         const int m = dk_.mat[e] - 1;
@@ -789,18 +810,8 @@ class Host {
         if (!r.fail_el) r.fail_el = e + 1, r.fail_code = err ? err : -1;
       }
       part[c] = r;
-      chunk_done_[c].store(pass, std::memory_order_release);
     };
-    // one queue, first come first served: chunks 0, 2, 4, ..., then 1, 3, 5, ...
-    const int neven = (nchunks + 1) / 2;
-    std::atomic<int> next{0};
-    const auto job = [&](int t) {
-      for (int i; (i = next.fetch_add(1)) < nchunks;) chunk(i < neven ? 2 * i : 2 * (i - neven) + 1, scratch_[t]);
-    };
-    if (team_)
-      team_->run(job);
-    else
-      job(0);
+    run_chunks(chunk);
     int first = 0, code = 0;
     for (const Part& r : part) {
       fs += r.fs;
@@ -1437,9 +1448,9 @@ class Host {
     if (proj_names_.empty()) proj_names_ = projection_names(npstr_);
   }
 
-  // The elements with a native isw 8 in the chunks of assemble_chunks: a
-  // phase's chunks add to disjoint nodes, so the sums do not depend on the
-  // number of threads.  Returns the most components an element projected.
+  // The elements with a native isw 8 in the chunks of assemble_chunks (run
+  // as those are, run_chunks): the sums do not depend on the number of
+  // threads.  Returns the most components an element projected.
   int project_chunks(double* dt, double* st) {
     const int nchunks = (int)chunk_.size() - 1;
     std::vector<int> iste_max(nchunks, 0);
@@ -1464,16 +1475,7 @@ class Host {
       iste_max[c] = most;
       calls[c] = n;
     };
-    for (int phase = 0; phase < 2; ++phase) {
-      std::atomic<int> next{phase};
-      const auto job = [&](int t) {
-        for (int c; (c = next.fetch_add(2)) < nchunks;) chunk(c, scratch_[t]);
-      };
-      if (team_)
-        team_->run(job);
-      else
-        job(0);
-    }
+    run_chunks(chunk);
     for (long n : calls) res_.timing.element_calls += n;
     return *std::max_element(iste_max.begin(), iste_max.end());
   }
