@@ -15,6 +15,7 @@
 #include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 #include "elmt/feap_commons.h"
 #include "fehost/elements.hpp"
@@ -156,7 +157,12 @@ class Host {
   // sparse tangent (free dofs, CSC: upper triangle unless full_) and element scatter map
   std::vector<int> Ap_, Ai_;
   std::vector<double> Ax_;
-  std::vector<int> scat_;  // numel * nst * nst, -1 where not free-free
+  // element scatter map, compact: element e's entries k = i + nst j of s that
+  // go into the matrix (free-free, and in the kept triangle) are
+  // scat_k_[scat_off_[e] ..) in increasing k, their places in Ax_ scat_pos_[..]
+  std::vector<long> scat_off_;
+  std::vector<int> scat_pos_;
+  std::vector<unsigned short> scat_k_;  // k < nst^2 <= 182^2 (the deck reader's nen <= 13, ndf <= 14)
   LinearSolver lin_;
   std::vector<double> R_, Rall_, sol_;
   bool sym_ = true;
@@ -168,15 +174,29 @@ class Host {
 
   // Element passes in chunks (isw 3, 6): the elements of materials with a
   // reentrant kernel, in 8-32 runs of consecutive elements; the even chunks
-  // at once, then the odd ones, the chunks of one phase touching disjoint
-  // nodes (checked), so that no two threads add to the same entry and every
-  // entry gets its terms in an order fixed by the mesh alone, whatever the
-  // number of threads.  The other elements follow through FEAP's protocol on
-  // the caller.
+  // first, then the odd ones, the chunks of one parity touching disjoint
+  // nodes (checked), and an odd chunk starting only once the even chunks whose
+  // node ranges meet its own are done: no two threads add to the same entry
+  // and every entry gets its terms in an order fixed by the mesh alone (the
+  // even chunk's, then the odd one's), whatever the number of threads.  No
+  // barrier between the parities: a thread done with the even chunks goes on
+  // with the odd ones whose neighbours are done.  The other elements follow
+  // through FEAP's protocol on the caller.
   static constexpr int kMaxChunks = 32, kMinChunked = 2048;
   std::vector<native_elmt_fn> native_;  // per material
   std::vector<native_proj_fn> nproj_;   // per material, isw 8
   std::vector<int> chunk_;              // chunk bounds (chunks + 1); empty: no chunks
+  // odd chunk c waits for the even chunks chunk_wait_[chunk_wait_off_[c] ..)
+  std::vector<int> chunk_wait_off_, chunk_wait_;
+  // A chunk zeroes the matrix columns of the equations it owns before adding
+  // (the columns of its nodes that no earlier chunk in the schedule touches:
+  // no later one adds to them before it is done), while they are about to be
+  // used, instead of a serial fill of the whole matrix: equation ranges
+  // [a, b) as pairs, chunk_zero_[2 chunk_zero_off_[c] ..); the equations of no
+  // chunk (nodes of non-native elements only) are zeroed before the chunks.
+  std::vector<int> chunk_zero_off_, chunk_zero_, serial_zero_;
+  std::unique_ptr<std::atomic<long>[]> chunk_done_;  // the pass number when the chunk was done
+  long pass_no_ = 0;
   struct Scratch {
     std::vector<double> ul, xl, s, p, duc;
     std::vector<double> pw, ps;  // isw 8: weights (nen), integrals (nen x kMaxProj)
@@ -276,6 +296,17 @@ class Host {
         ul[slot + i + ndf_ * a] = u_[g] - un_[g];
         ul[2 * slot + i + ndf_ * a] = du_iter_[g];
       }
+    }
+  }
+
+  // The part of gather() a native kernel reads (elements.hpp): ul(:,:,1) and
+  // xl, written without zero-filling the rest of the buffers.
+  void gather_native(int e, double* ul, double* xl) const {
+    const int* ix = &dk_.ix[(size_t)nen_ * e];
+    for (int a = 0; a < nen_; ++a) {
+      const int n = ix[a];
+      for (int i = 0; i < ndm_; ++i) xl[i + ndm_ * a] = n > 0 ? dk_.x[(size_t)ndm_ * (n - 1) + i] : 0.0;
+      for (int i = 0; i < ndf_; ++i) ul[i + ndf_ * a] = n > 0 ? u_[(size_t)ndf_ * (n - 1) + i] : 0.0;
     }
   }
 
@@ -433,7 +464,7 @@ class Host {
     long count = 0;
     for (int e = 0; e < numel_; ++e) count += native_[dk_.mat[e] - 1] != nullptr;
     if (count < kMinChunked) return;
-    // as many chunks as keep each phase's node ranges apart (32, 16 or 8):
+    // as many chunks as keep each parity's node ranges apart (32, 16 or 8):
     // more chunks balance the threads' work (plastic elements cost more)
     for (int k = kMaxChunks; k >= 8 && chunk_.empty(); k /= 2) {
       std::vector<int> bound(k + 1), lo(k, numnp_), hi(k, -1);
@@ -451,9 +482,19 @@ class Host {
       bool apart = true;
       for (int c = 0; c < k && apart; ++c)
         for (int d = c + 2; d < k && apart; d += 2) apart = hi[c] < lo[d] || hi[d] < lo[c];
-      if (apart) chunk_ = bound;
+      if (!apart) continue;
+      chunk_ = bound;
+      chunk_wait_off_.assign(k + 1, 0);
+      chunk_wait_.clear();
+      for (int c = 0; c < k; ++c) {
+        if (c % 2)
+          for (int d = 0; d < k; d += 2)
+            if (lo[c] <= hi[d] && lo[d] <= hi[c]) chunk_wait_.push_back(d);
+        chunk_wait_off_[c + 1] = (int)chunk_wait_.size();
+      }
     }
     if (chunk_.empty()) return;  // node ranges overlap: one pass in element order
+    setup_chunk_zero();
     int n = opt_.threads > 0 ? opt_.threads : (int)std::thread::hardware_concurrency();
     n = std::max(1, std::min(n, 4));
     scratch_.assign(n, Scratch{});
@@ -469,6 +510,47 @@ class Host {
     if (n > 1) team_ = std::make_unique<Team>(n);
     res_.element_chunks = (int)chunk_.size() - 1;
     res_.element_threads = n;
+  }
+
+  // chunk_zero_, serial_zero_: node n belongs to the first chunk of the
+  // schedule (even chunks, then odd ones) with a native element on it
+  void setup_chunk_zero() {
+    const int nchunks = (int)chunk_.size() - 1;
+    std::vector<int> owner(numnp_, -1);
+    for (int phase = 0; phase < 2; ++phase)
+      for (int c = phase; c < nchunks; c += 2)
+        for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
+          if (!native_[dk_.mat[e] - 1]) continue;
+          for (int a = 0; a < nen_; ++a) {
+            const int n = dk_.ix[(size_t)nen_ * e + a] - 1;
+            if (n >= 0 && owner[n] < 0) owner[n] = c;
+          }
+        }
+    std::vector<std::vector<int>> ranges(nchunks + 1);  // last: no chunk
+    for (int n = 0; n < numnp_; ++n) {
+      std::vector<int>& r = ranges[owner[n] < 0 ? nchunks : owner[n]];
+      for (int i = 0; i < ndf_; ++i) {
+        const int q = eq_[(size_t)ndf_ * n + i];
+        if (q < 0) continue;
+        if (!r.empty() && r.back() == q) ++r.back();
+        else r.insert(r.end(), {q, q + 1});
+      }
+    }
+    chunk_zero_off_.assign(nchunks + 1, 0);
+    chunk_zero_.clear();
+    for (int c = 0; c < nchunks; ++c) {
+      chunk_zero_.insert(chunk_zero_.end(), ranges[c].begin(), ranges[c].end());
+      chunk_zero_off_[c + 1] = (int)chunk_zero_.size() / 2;
+    }
+    serial_zero_ = ranges[nchunks];
+    chunk_done_.reset(new std::atomic<long>[nchunks]);
+    for (int c = 0; c < nchunks; ++c) chunk_done_[c].store(0);
+  }
+
+  // Ax_ = 0 in the columns of the equations [r[0], r[1]), [r[2], r[3]), ...
+  void zero_columns(const int* r, int nranges) {
+    for (int k = 0; k < nranges; ++k)
+      std::fill(Ax_.begin() + Ap_[r[2 * k]], Ax_.begin() + Ap_[r[2 * k + 1]], 0.0);
   }
 
   void setup_dofs() {
@@ -560,11 +642,19 @@ class Host {
     Ax_.assign(Ai_.size(), 0.0);
     res_.nnz = (long)Ai_.size();
     // scatter map: the free rows of node b in a column are consecutive, so one
-    // search per (column, node) instead of per entry
-    scat_.assign((size_t)numel_ * nst_ * nst_, -1);
+    // search per (column, node) instead of per entry.  Built as nst x nst
+    // places (-1: not stored) per element, kept compact: a branch per entry
+    // on a pattern that changes from element to element costs more than the
+    // add itself.
+    scat_off_.assign((size_t)numel_ + 1, 0);
+    scat_pos_.clear();
+    scat_k_.clear();
+    scat_pos_.reserve((size_t)numel_ * (full_ ? nst_ * nst_ : nst_ * (nst_ + 1) / 2));
+    scat_k_.reserve(scat_pos_.capacity());
+    std::vector<int> sc((size_t)nst_ * nst_);
     for (int e = 0; e < numel_; ++e) {
       const int* ix = &dk_.ix[(size_t)nen_ * e];
-      int* sc = &scat_[(size_t)nst_ * nst_ * e];
+      std::fill(sc.begin(), sc.end(), -1);
       for (int a = 0; a < nen_; ++a) {
         if (ix[a] <= 0) continue;
         for (int i = 0; i < ndf_; ++i) {
@@ -582,6 +672,12 @@ class Host {
           }
         }
       }
+      for (int k = 0; k < nst_ * nst_; ++k)
+        if (sc[k] >= 0) {
+          scat_pos_.push_back(sc[k]);
+          scat_k_.push_back((unsigned short)k);
+        }
+      scat_off_[e + 1] = (long)scat_pos_.size();
     }
     lin_.set_pattern(neq_, Ap_.data(), Ai_.data(), !full_);
     R_.assign(neq_, 0.0);
@@ -615,7 +711,9 @@ class Host {
     ++res_.timing.assemblies;
     tangent_ready_ = false;
     const bool tang = isw == 3;
-    if (tang) std::fill(Ax_.begin(), Ax_.end(), 0.0);
+    const bool chunked = !chunk_.empty() && (isw == 3 || isw == 6);
+    if (tang && !chunked) std::fill(Ax_.begin(), Ax_.end(), 0.0);
+    if (tang && chunked) zero_columns(serial_zero_.data(), (int)serial_zero_.size() / 2);  // the chunks zero the rest
     std::fill(R_.begin(), R_.end(), 0.0);
     std::fill(Rall_.begin(), Rall_.end(), 0.0);
     for (int n = 0; n < numnp_; ++n)
@@ -626,7 +724,6 @@ class Host {
     sym_ = true;
     double fs = 0;
     pfemer_.ierr = 0;
-    const bool chunked = !chunk_.empty() && (isw == 3 || isw == 6);
     if (chunked) {
       const int ierr = assemble_chunks(isw, bc_correction, fs);
       if (ierr) return ierr;
@@ -658,6 +755,30 @@ class Host {
     return 0;
   }
 
+  // chunk(c, scratch) for every chunk, on the team: one queue, first come
+  // first served, chunks 0, 2, 4, ..., then 1, 3, 5, ...; an odd chunk starts
+  // once the even chunks whose node ranges meet its own are done.
+  template <class F>
+  void run_chunks(F&& chunk) {
+    const int nchunks = (int)chunk_.size() - 1;
+    const long pass = ++pass_no_;
+    const int neven = (nchunks + 1) / 2;
+    std::atomic<int> next{0};
+    const auto job = [&](int t) {
+      for (int i; (i = next.fetch_add(1)) < nchunks;) {
+        const int c = i < neven ? 2 * i : 2 * (i - neven) + 1;
+        for (int q = chunk_wait_off_[c]; q < chunk_wait_off_[c + 1]; ++q)
+          while (chunk_done_[chunk_wait_[q]].load(std::memory_order_acquire) != pass) std::this_thread::yield();
+        chunk(c, scratch_[t]);
+        chunk_done_[c].store(pass, std::memory_order_release);
+      }
+    };
+    if (team_)
+      team_->run(job);
+    else
+      job(0);
+  }
+
   // The chunks of assemble(): returns 0 or the code of the failed element of
   // lowest number (fail_el_, fail_code_).
   int assemble_chunks(int isw, bool bc_correction, double& fs) {
@@ -673,12 +794,14 @@ class Host {
     const double ctan1 = eltran_.ctan[0];
     auto chunk = [&](int c, Scratch& w) {
       Part r;  // on this thread's stack: the parts of two threads share cache lines
+      if (tang) zero_columns(&chunk_zero_[2 * chunk_zero_off_[c]], chunk_zero_off_[c + 1] - chunk_zero_off_[c]);
       for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
         const int m = dk_.mat[e] - 1;
         if (!native_[m]) continue;
-        gather(e, w.ul.data(), w.xl.data());
-        if (tang) std::fill(w.s.begin(), w.s.end(), 0.0);
-        std::fill(w.p.begin(), w.p.end(), 0.0);
+        gather_native(e, w.ul.data(), w.xl.data());
+        if (tang)
+          for (double& v : w.s) v = 0.0;
+        for (double& v : w.p) v = 0.0;
         double* h1 = heap_.data() + hoff_[e];
         const int err = native_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], h1 + nh1_[m],
                                    ctan1, isw, ndf_, ndm_, nen_, w.s.data(), w.p.data());
@@ -688,16 +811,7 @@ class Host {
       }
       part[c] = r;
     };
-    for (int phase = 0; phase < 2; ++phase) {
-      std::atomic<int> next{phase};  // the phase's chunks phase, phase + 2, ..., first come first served
-      const auto job = [&](int t) {
-        for (int c; (c = next.fetch_add(2)) < nchunks;) chunk(c, scratch_[t]);
-      };
-      if (team_)
-        team_->run(job);
-      else
-        job(0);
-    }
+    run_chunks(chunk);
     int first = 0, code = 0;
     for (const Part& r : part) {
       fs += r.fs;
@@ -719,6 +833,12 @@ class Host {
                   double* duc) {
     const int* ix = &dk_.ix[(size_t)nen_ * e];
     bool any_duc = false;
+    // fs in a local: through the reference every += would wait for the stores
+    // to R_ and Rall_ it might alias
+    double f = fs;
+    const int* eq = eq_.data();
+    double* R = R_.data();
+    double* Rall = Rall_.data();
     for (int a = 0; a < nen_; ++a)
       for (int i = 0; i < ndf_; ++i) {
         const int li = i + ndf_ * a;
@@ -726,20 +846,32 @@ class Host {
         if (ix[a] <= 0) continue;
         const size_t g = (size_t)ndf_ * (ix[a] - 1) + i;
         const double pv = p[li];
-        if (!std::isfinite(pv)) return -1;
-        Rall_[g] += pv;
-        fs += pv * pv;
-        if (eq_[g] >= 0) {
-          R_[eq_[g]] += pv;
+        if (!std::isfinite(pv)) {
+          fs = f;
+          return -1;
+        }
+        Rall[g] += pv;
+        f += pv * pv;
+        const int r = eq[g];
+        if (r >= 0) {
+          R[r] += pv;
         } else if (bc_correction) {
           duc[li] = target_[g] - u_[g];
           any_duc = any_duc || duc[li] != 0.0;
         }
       }
+    fs = f;
     if (!tang && !(bc_correction && any_duc)) return 0;
     if (tang) {
-      double smax = 0;
-      for (int k = 0; k < nst_ * nst_; ++k) smax = std::max(smax, std::fabs(s[k]));
+      // the largest |s_k| (exactly the one of a single running max: max is exact
+      // and order-free), in four independent chains
+      double m4[4] = {0, 0, 0, 0};
+      const int nss = nst_ * nst_;
+      int k = 0;
+      for (; k + 4 <= nss; k += 4)
+        for (int j = 0; j < 4; ++j) m4[j] = std::max(m4[j], std::fabs(s[k + j]));
+      for (; k < nss; ++k) m4[0] = std::max(m4[0], std::fabs(s[k]));
+      const double smax = std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3]));
       if (!std::isfinite(smax)) return -1;
       if (sym) {
         const double tol = 1e-10 * smax;
@@ -750,9 +882,10 @@ class Host {
               break;
             }
       }
-      const int* sc = &scat_[(size_t)nst_ * nst_ * e];
-      for (int k = 0; k < nst_ * nst_; ++k)
-        if (sc[k] >= 0) Ax_[sc[k]] += s[k];
+      const int* pos = scat_pos_.data();
+      const unsigned short* kk = scat_k_.data();
+      double* Ax = Ax_.data();
+      for (long q = scat_off_[e], qe = scat_off_[e + 1]; q < qe; ++q) Ax[pos[q]] += s[kk[q]];
     }
     if (bc_correction && any_duc) {
       // needs the element stiffness: isw 6 passes have none, so they are
@@ -1315,9 +1448,9 @@ class Host {
     if (proj_names_.empty()) proj_names_ = projection_names(npstr_);
   }
 
-  // The elements with a native isw 8 in the chunks of assemble_chunks: a
-  // phase's chunks add to disjoint nodes, so the sums do not depend on the
-  // number of threads.  Returns the most components an element projected.
+  // The elements with a native isw 8 in the chunks of assemble_chunks (run
+  // as those are, run_chunks): the sums do not depend on the number of
+  // threads.  Returns the most components an element projected.
   int project_chunks(double* dt, double* st) {
     const int nchunks = (int)chunk_.size() - 1;
     std::vector<int> iste_max(nchunks, 0);
@@ -1342,16 +1475,7 @@ class Host {
       iste_max[c] = most;
       calls[c] = n;
     };
-    for (int phase = 0; phase < 2; ++phase) {
-      std::atomic<int> next{phase};
-      const auto job = [&](int t) {
-        for (int c; (c = next.fetch_add(2)) < nchunks;) chunk(c, scratch_[t]);
-      };
-      if (team_)
-        team_->run(job);
-      else
-        job(0);
-    }
+    run_chunks(chunk);
     for (long n : calls) res_.timing.element_calls += n;
     return *std::max_element(iste_max.begin(), iste_max.end());
   }
