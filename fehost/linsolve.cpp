@@ -291,7 +291,7 @@ int LinearSolver::default_split_mode() {
 bool LinearSolver::split_wanted() const {
   if (split_mode_ == 0) return false;
   if (split_mode_ > 0) return true;
-  return threads_ >= 2 && detail::blas_info().concurrent && m_->n >= kSplitMinN && m_->n <= kSplitMaxN;
+  return m_->n >= kSplitMinN && m_->n <= kSplitMaxN;  // not threads_: the same x on any thread count
 }
 
 bool LinearSolver::split_used() const { return m_->use_split; }

@@ -39,12 +39,14 @@ class LinearSolver {
   // threads): > 0 shows that fehost's GOMP_parallel interposes libgomp's.
   static long plain_regions();
 
-  // Threads for factor() / solve() (default 1).  With 2 or more, n in
-  // [kSplitMinN, kSplitMaxN] and a BLAS that two threads may call at once (concurrent_blas)
-  // factor() splits the SPD tangent: partition, orderings and analyses once
-  // per pattern (at its first symmetric factor()), the numerical work per
-  // factor() on two threads.  The split's x does not depend on the thread
-  // count (bit-identical) and agrees with the single factor's to round-off.
+  // Threads for factor() / solve() (default 1).  With n in [kSplitMinN,
+  // kSplitMaxN] factor() splits the SPD tangent: partition, orderings and
+  // analyses once per pattern (at its first symmetric factor()), the
+  // numerical work per factor() on two threads when there are 2 or more and
+  // a BLAS that two threads may call at once (concurrent_blas), else the two
+  // subdomains in turn.  The split is chosen by n alone, so x does not depend
+  // on the thread count or the BLAS's threading (bit-identical) and agrees
+  // with the single factor's to round-off.
   // When the split does not fit the pattern (degenerate or unbalanced
   // partition, separator too large) or fails (a subdomain or the Schur
   // complement not positive definite) factor() goes on as without it:
@@ -53,8 +55,7 @@ class LinearSolver {
   // between calls); used() says "cholmod" for it too.
   void set_threads(int n) { threads_ = n < 1 ? 1 : n; }
   // -1 (default) as above; 0 never split; 1 split whenever the pattern
-  // allows, at any size and thread count (one thread, or a BLAS that is not
-  // safe for two: the subdomains in turn).
+  // allows, at any size.
   // Read at the first factor() of each pattern.  The environment variable
   // FEHOST_SPLIT=0 / 1, if set, gives the default (for whole runs, checks).
   void set_split(int mode) { split_mode_ = mode; }

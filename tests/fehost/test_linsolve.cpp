@@ -245,8 +245,9 @@ double rel_diff(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
-// 2D elasticity, 24 200 equations: the split (forced, and automatic with two
-// threads where the BLAS allows) agrees with the single factor to round-off.
+// 2D elasticity, 24 200 equations: the split (forced, and automatic on one
+// or two threads) agrees with the single factor to round-off; the automatic
+// split's x is the same on one thread as on two.
 TEST(FehostLinsolveSplit, AgreesWithSingleFactor) {
   const Csc A = elastic(110, 1e-3);
   ASSERT_GE(A.n, fehost::LinearSolver::kSplitMinN);
@@ -262,11 +263,11 @@ TEST(FehostLinsolveSplit, AgreesWithSingleFactor) {
   EXPECT_LT(residual(A, xs, b), 1e-12);
   EXPECT_LT(rel_diff(xs, x1), 1e-12);
   const std::vector<double> xa = solve_with(A, b, -1, 2, &used);
-  EXPECT_EQ(used, fehost::LinearSolver::concurrent_blas()) << fehost::LinearSolver::blas_name();
+  EXPECT_TRUE(used) << fehost::LinearSolver::blas_name();
   EXPECT_LT(rel_diff(xa, x1), 1e-12);
-  // automatic, one thread: the single factor
-  solve_with(A, b, -1, 1, &used);
-  EXPECT_FALSE(used);
+  const std::vector<double> xa1 = solve_with(A, b, -1, 1, &used);
+  EXPECT_TRUE(used);
+  EXPECT_EQ(xa1, xa);
 }
 
 // One thread running both subdomains in turn, or two at once: bit-identical.
