@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <mutex>
 
 #include "fehost/team.hpp"
 
@@ -30,8 +29,6 @@ struct Dense {
   trmv_fn trmv = nullptr;
 };
 Dense g_dense;
-
-std::mutex g_metis;  // see Part::analyze
 
 // A separator larger than this (or than n / 4) is not worth a dense S.
 constexpr int kMaxSeparator = 2000;
@@ -139,6 +136,101 @@ bool split_components(int n, const int* Ap, const int* Ai, std::vector<int>& whe
 
 }  // namespace
 
+int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
+  if (n <= 0) return 0;
+  // the graph: adjacency lists, each ascending
+  std::vector<int> xadj(n + 1, 0);
+  for (int c = 0; c < n; ++c)
+    for (int k = Ap[c]; k < Ap[c + 1]; ++k)
+      if (Ai[k] < c) ++xadj[Ai[k] + 1], ++xadj[c + 1];
+  for (int v = 0; v < n; ++v) xadj[v + 1] += xadj[v];
+  std::vector<int> adj(xadj[n]), pos(xadj.begin(), xadj.end() - 1);
+  for (int c = 0; c < n; ++c)  // the lower neighbours first, then the upper ones
+    for (int k = Ap[c]; k < Ap[c + 1]; ++k)
+      if (Ai[k] < c) adj[pos[c]++] = Ai[k];
+  for (int c = 0; c < n; ++c)
+    for (int k = Ap[c]; k < Ap[c + 1]; ++k)
+      if (Ai[k] < c) adj[pos[Ai[k]]++] = c;
+  auto deg = [&](int v) { return xadj[v + 1] - xadj[v]; };
+  // breadth-first search from root over its component: q in visit order,
+  // lev[v] its level (-1 for vertices not reached), the level count returned
+  std::vector<int> lev(n, -1), q, start;
+  q.reserve(n);
+  auto bfs = [&](int root) {
+    for (int v : q) lev[v] = -1;
+    q.assign(1, root);
+    start.assign(1, 0);
+    lev[root] = 0;
+    for (size_t h = 0; h < q.size(); ++h) {
+      const int v = q[h];
+      if (lev[v] == (int)start.size()) start.push_back((int)h);
+      for (int k = xadj[v]; k < xadj[v + 1]; ++k)
+        if (lev[adj[k]] < 0) lev[adj[k]] = lev[v] + 1, q.push_back(adj[k]);
+    }
+    // start[l]: q's first vertex of level l (levels in order in q)
+    return (int)start.size();
+  };
+  std::vector<int> level(n, -1), count;  // level over all components, in a row
+  for (int s = 0; s < n; ++s) {
+    if (level[s] >= 0) continue;
+    bfs(s);
+    int root = s;  // of least degree in the component, lowest index first
+    for (int v : q)
+      if (deg(v) < deg(root) || (deg(v) == deg(root) && v < root)) root = v;
+    int nlev = bfs(root);
+    for (int it = 0; it < 8; ++it) {  // George-Liu: to the last level's least-degree vertex while that goes further
+      int x = q[start[nlev - 1]];
+      for (size_t h = start[nlev - 1]; h < q.size(); ++h)
+        if (deg(q[h]) < deg(x)) x = q[h];
+      const int r0 = root, n0 = nlev;
+      nlev = bfs(x);
+      if (nlev <= n0) {
+        nlev = bfs(r0);
+        break;
+      }
+      root = x;
+    }
+    const int off = (int)count.size();
+    count.resize(off + nlev, 0);
+    for (int v : q) level[v] = off + lev[v], ++count[off + lev[v]];
+  }
+  // the separator level: of the levels leaving both sides 0.47 n, those at
+  // most 1.25x the smallest, the most balanced of them (the larger side's
+  // factorisation is the wall time; 25 % more separator costs less);
+  // none: the median level
+  const int nl = (int)count.size();
+  std::vector<int> below(nl + 1, 0);
+  for (int l = 0; l < nl; ++l) below[l + 1] = below[l] + count[l];
+  auto larger = [&](int l) { return std::max(below[l], n - below[l + 1]); };
+  auto fits = [&](int l) { return std::min(below[l], n - below[l + 1]) >= 0.47 * n; };
+  int minc = n + 1;
+  for (int l = 0; l < nl; ++l)
+    if (fits(l)) minc = std::min(minc, count[l]);
+  int best = -1;
+  for (int l = 0; l < nl; ++l)
+    if (fits(l) && 4 * count[l] <= 5 * minc && (best < 0 || larger(l) < larger(best))) best = l;
+  if (best < 0) {
+    best = 0;
+    while (best + 1 < nl && 2 * below[best + 1] < n) ++best;
+  }
+  for (int v = 0; v < n; ++v) where[v] = level[v] < best ? 0 : level[v] > best ? 1 : 2;
+  // a separator vertex with no neighbour on one side joins the other side
+  int ns = 0;
+  for (int v = 0; v < n; ++v) {
+    if (where[v] != 2) continue;
+    bool side[2] = {false, false};
+    for (int k = xadj[v]; k < xadj[v + 1]; ++k)
+      if (where[adj[k]] < 2) side[where[adj[k]]] = true;
+    if (!side[1])
+      where[v] = 0;
+    else if (!side[0])
+      where[v] = 1;
+    else
+      ++ns;
+  }
+  return ns;
+}
+
 // Debian 12's libopenblas0-serial 0.3.21 is built without USE_LOCKING: its
 // blas_memory_alloc claims a buffer of the shared table (memory[].used)
 // with no lock or atomic (objdump: the only locks are around the one-time
@@ -217,27 +309,16 @@ struct SplitCholesky::Part {
   bool analyze(bool serial) {
     A = csc_view(m, p.data(), i.data(), x.data());
     OmpSerialScope scope(serial);
-    // CAMD with constraint sets: the interior's halves (METIS bisection of
-    // A_ii), then its sub-separator, then the separator.  10 % fewer flops
-    // than CAMD with the separator alone (2.2e8 vs 2.45e8 a subdomain of
-    // a 40k-equation 2D grid); a full nested dissection of A_ii 2.0e8, but
-    // its analysis 3x longer.
+    // CAMD with constraint sets: the interior's halves (level_bisect of
+    // A_ii, M's first na columns, which hold rows < na only), then its
+    // sub-separator, then the separator.  10 % fewer flops than CAMD with
+    // the separator alone (2.2e8 vs 2.45e8 a subdomain of a 40k-equation 2D
+    // grid, with METIS's bisection); a full nested dissection of A_ii 2.0e8,
+    // but its analysis 3x longer.
     std::vector<int> cmember(m, 2);
     {
-      cholmod_sparse Aii = A;  // M's first na columns hold rows < na only
-      Aii.nrow = Aii.ncol = na;
-      Aii.nzmax = p[na];
-      Aii.xtype = CHOLMOD_PATTERN;
       std::vector<int> w(na, 0);
-      long nsep = -1;
-      if (na >= 1000) {
-        // METIS draws from one random-number state for the whole process:
-        // two bisections at once interleave it (and race on it), and the
-        // orderings, so x, would depend on the thread timing
-        std::lock_guard<std::mutex> g(g_metis);
-        nsep = cholmod_bisect(&Aii, nullptr, 0, 1, w.data(), &cc);
-      }
-      if (nsep < 0) std::fill(w.begin(), w.end(), 0);
+      if (na >= 1000) level_bisect(na, p.data(), i.data(), w.data());
       for (int k = 0; k < na; ++k) cmember[k] = w[k] == 2 ? 1 : 0;
     }
     perm.assign(m, 0);
@@ -394,17 +475,10 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
   n_ = n;
   for (auto& q : part_) q = std::make_unique<Part>();
   // 0 / 1 left / right, 2 separator: whole connected components when they
-  // make two balanced sides (an empty separator), else METIS's bisection
+  // make two balanced sides (an empty separator), else level_bisect
   std::vector<int> where(n);
   if (!split_components(n, Ap, Ai, where)) {
-    cholmod_sparse K = csc_view(n, const_cast<int*>(Ap), const_cast<int*>(Ai), nullptr);
-    OmpSerialScope scope(serial);
-    std::lock_guard<std::mutex> g(g_metis);
-    const long nsep = cholmod_bisect(&K, nullptr, 0, 1, where.data(), &part_[0]->cc);
-    if (nsep < 0) {
-      why = "bisection failed (status " + std::to_string(part_[0]->cc.status) + ")";
-      return false;
-    }
+    level_bisect(n, Ap, Ai, where.data());
   }
   int count[3] = {0, 0, 0};
   std::vector<int> loc(n);  // index within the dof's part, or in the separator
@@ -437,39 +511,45 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
       if (where[g] == h) q.glob[loc[g]] = g;
     for (int t = 0; t < ns_; ++t) q.glob[q.na + t] = sep_[t];
   }
-  // entries (rows <= column) to the parts: (row, column, source) with
-  // row <= column in local numbering; C's into both and into S's list
-  std::vector<int> ent[2];
+  // entries (rows <= column) to the parts, each part's on its thread:
+  // (row, column, source) with row <= column in local numbering; C's into
+  // both and (thread 0) into S's list
   c_src_.clear(), c_pos_.clear();
-  for (int c = 0; c < n; ++c)
-    for (int k = Ap[c]; k < Ap[c + 1]; ++k) {
-      const int r = Ai[k];
-      if (r > c) continue;  // CHOLMOD reads the upper triangle only
-      const int wr = where[r], wc = where[c];
-      if ((wr == 0 && wc == 1) || (wr == 1 && wc == 0)) {
-        why = "the two sides are coupled: not a separator";
-        return false;
-      }
-      for (int h = 0; h < 2; ++h) {
+  bool coupled[2] = {false, false}, ok[2] = {false, false};
+  both(team, [&](int h) {
+    Part& q = *part_[h];
+    std::vector<int> ent;
+    ent.reserve(3 * (size_t)Ap[n] * (q.m + 1) / n);
+    for (int c = 0; c < n; ++c) {
+      const int wc = where[c];
+      for (int k = Ap[c]; k < Ap[c + 1]; ++k) {
+        const int r = Ai[k];
+        if (r > c) continue;  // CHOLMOD reads the upper triangle only
+        const int wr = where[r];
+        if (wr + wc == 1) {
+          coupled[h] = true;
+          continue;
+        }
+        if (h == 0 && wr == 2 && wc == 2) {
+          const int a = std::max(loc[r], loc[c]), b = std::min(loc[r], loc[c]);
+          c_src_.push_back(k);
+          c_pos_.push_back(a + b * ns_);
+        }
         if ((wr != h && wr != 2) || (wc != h && wc != 2)) continue;
-        const Part& q = *part_[h];
         int lr = wr == 2 ? q.na + loc[r] : loc[r], lc = wc == 2 ? q.na + loc[c] : loc[c];
         if (lr > lc) std::swap(lr, lc);
-        ent[h].insert(ent[h].end(), {lr, lc, k});
-      }
-      if (wr == 2 && wc == 2) {
-        const int a = std::max(loc[r], loc[c]), b = std::min(loc[r], loc[c]);
-        c_src_.push_back(k);
-        c_pos_.push_back(a + b * ns_);
+        ent.insert(ent.end(), {lr, lc, k});
       }
     }
-  for (int h = 0; h < 2; ++h) {
-    Part& q = *part_[h];
-    sorted_csc(q.m, ent[h], q.p, q.i, q.src);
+    if (coupled[h]) return;
+    sorted_csc(q.m, ent, q.p, q.i, q.src);
     q.x.assign(q.src.size(), 0.0);
+    ok[h] = q.analyze(serial);
+  });
+  if (coupled[0] || coupled[1]) {
+    why = "the two sides are coupled: not a separator";
+    return false;
   }
-  bool ok[2] = {false, false};
-  both(team, [&](int h) { ok[h] = part_[h]->analyze(serial); });
   for (int h = 0; h < 2; ++h)
     if (!ok[h]) {
       why = part_[h]->why;

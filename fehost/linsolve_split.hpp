@@ -36,6 +36,19 @@ struct BlasInfo {
 };
 const BlasInfo& blas_info();
 
+// Vertex bisection of the graph of an n x n CSC pattern (entries with row <
+// column read, in both directions; others ignored): where[v] = 0 or 1 (the
+// sides, no edge between them) or 2 (the separator); returns the separator
+// size.  The level structure of a breadth-first search from a
+// pseudo-peripheral vertex (George-Liu; one per connected component, the
+// components' levels in a row); the separator one level: of those leaving
+// both sides >= 0.47 n and at most 1.25x the smallest such, the most
+// balanced, else the median level; less its vertices with no neighbour on
+// one side (they join the other).  Deterministic and without global state
+// (unlike METIS's bisection, whose random-number state is process-wide):
+// two threads may bisect at once.
+int level_bisect(int n, const int* Ap, const int* Ai, int* where);
+
 class SplitCholesky {
  public:
   SplitCholesky();
@@ -44,7 +57,7 @@ class SplitCholesky {
   SplitCholesky& operator=(const SplitCholesky&) = delete;
 
   // Symbolic work for an upper-triangle-read CSC pattern (rows <= column
-  // used): bisection, the two orderings and analyses.  false with why when
+  // used): bisection (level_bisect), the two orderings and analyses.  false with why when
   // the split does not fit (degenerate partition, large separator, ...).
   bool analyze(int n, const int* Ap, const int* Ai, Team* team, bool serial, std::string& why);
   // 0: factorised; 1: a subdomain or S not positive definite; -1: other failure

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fehost/linsolve.hpp"
+#include "fehost/linsolve_split.hpp"
 
 namespace {
 
@@ -342,4 +343,111 @@ TEST(FehostLinsolveSplit, SmallMatrixStaysSingle) {
   bool used = true;
   solve_with(A, rhs(A.n), -1, 2, &used);
   EXPECT_FALSE(used);
+}
+
+// ---------------------------------------------------------------- level_bisect
+namespace {
+
+// A graph as a full CSC pattern (both triangles, rows sorted) from its edges.
+Csc graph(int n, std::vector<std::pair<int, int>> edges) {
+  for (size_t k = 0, m = edges.size(); k < m; ++k) edges.push_back({edges[k].second, edges[k].first});
+  for (int v = 0; v < n; ++v) edges.push_back({v, v});
+  std::sort(edges.begin(), edges.end(), [](auto a, auto b) { return a.second != b.second ? a.second < b.second : a.first < b.first; });
+  Csc A;
+  A.n = n;
+  A.p.assign(n + 1, 0);
+  for (const auto& e : edges) A.i.push_back(e.first), ++A.p[e.second + 1];
+  for (int c = 0; c < n; ++c) A.p[c + 1] += A.p[c];
+  A.x.assign(A.i.size(), 1.0);
+  return A;
+}
+
+Csc path(int n) {
+  std::vector<std::pair<int, int>> e;
+  for (int v = 0; v + 1 < n; ++v) e.push_back({v, v + 1});
+  return graph(n, e);
+}
+
+// where from level_bisect, checked: sides and separator in range, the
+// returned size the separator's, no entry between the two sides, every
+// separator vertex a neighbour of both sides; counts[0..2] the sizes
+std::vector<int> bisect_checked(const Csc& A, int counts[3]) {
+  std::vector<int> where(A.n, -1);
+  const int ns = fehost::detail::level_bisect(A.n, A.p.data(), A.i.data(), where.data());
+  counts[0] = counts[1] = counts[2] = 0;
+  for (int w : where) {
+    EXPECT_TRUE(w >= 0 && w <= 2);
+    if (w >= 0 && w <= 2) ++counts[w];
+  }
+  EXPECT_EQ(ns, counts[2]);
+  std::vector<int> sides(A.n, 0);  // bit s: a neighbour on side s
+  for (int c = 0; c < A.n; ++c)
+    for (int k = A.p[c]; k < A.p[c + 1]; ++k) {
+      const int r = A.i[k];
+      if (r == c) continue;
+      EXPECT_FALSE(where[r] + where[c] == 1) << "edge " << r << " - " << c << " joins the two sides";
+      if (where[r] < 2) sides[c] |= 1 << where[r];
+      if (where[c] < 2) sides[r] |= 1 << where[c];
+    }
+  for (int v = 0; v < A.n; ++v)
+    if (where[v] == 2) {
+      EXPECT_EQ(sides[v], 3) << "separator vertex " << v << " not next to both sides";
+    }
+  return where;
+}
+
+}  // namespace
+
+// 2D elasticity grid, 20 000 equations (2 dofs a node): a line of nodes
+// across, halves within 3 % of n / 2; the same for the upper triangle alone
+// (entries below the diagonal are ignored), and run after run.
+TEST(FehostLinsolveSplit, LevelBisectGrid) {
+  const int m = 100;
+  const Csc A = elastic(m, 1e-3);
+  int c[3];
+  const std::vector<int> w = bisect_checked(A, c);
+  EXPECT_GE(std::min(c[0], c[1]), 0.47 * A.n);
+  EXPECT_GE(c[2], 2 * m / 2);  // crosses the grid
+  EXPECT_LE(c[2], 2 * 2 * m);  // a line of nodes, not a band
+  int cu[3];
+  EXPECT_EQ(bisect_checked(upper(A), cu), w);
+  EXPECT_EQ(bisect_checked(A, cu), w);
+}
+
+// A path: the middle vertex, the rest on either side; short paths and tiny
+// graphs: a valid bisection, however degenerate.
+TEST(FehostLinsolveSplit, LevelBisectPathAndTiny) {
+  int c[3];
+  const std::vector<int> w = bisect_checked(path(101), c);
+  EXPECT_EQ(c[2], 1);
+  EXPECT_EQ(c[0], 50);
+  EXPECT_EQ(c[1], 50);
+  EXPECT_EQ(w[50], 2);
+  bisect_checked(path(3), c);
+  EXPECT_EQ(c[2], 1);
+  EXPECT_EQ(c[0] + c[1], 2);
+  for (int n : {0, 1, 2}) {
+    bisect_checked(path(n), c);
+    EXPECT_EQ(c[2], 0) << n;
+    EXPECT_EQ(c[0] + c[1], n);
+  }
+  bisect_checked(graph(4, {{0, 1}, {0, 2}, {0, 3}}), c);  // a star: no separator splits it evenly
+  EXPECT_EQ(c[0] + c[1] + c[2], 4);
+}
+
+// Disconnected: two equal grids side by side (each bisected as a component
+// of its own: the halves balanced, no separator needed), isolated vertices.
+TEST(FehostLinsolveSplit, LevelBisectDisconnected) {
+  const Csc A = elastic(40, 1e-3, true);
+  int c[3];
+  bisect_checked(A, c);
+  EXPECT_GE(std::min(c[0], c[1]), 0.47 * A.n);
+  EXPECT_LE(c[2], 2 * 40);
+  bisect_checked(graph(10, {}), c);
+  EXPECT_EQ(c[2], 0);
+  EXPECT_EQ(c[0], 5);
+  EXPECT_EQ(c[1], 5);
+  // a path and, apart, a triangle: valid
+  bisect_checked(graph(8, {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {5, 6}, {6, 7}, {5, 7}}), c);
+  EXPECT_EQ(c[0] + c[1] + c[2], 8);
 }
