@@ -153,46 +153,46 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
       if (Ai[k] < c) adj[pos[Ai[k]]++] = c;
   auto deg = [&](int v) { return xadj[v + 1] - xadj[v]; };
   // breadth-first search from root over its component: q in visit order,
-  // lev[v] its level (-1 for vertices not reached), the level count returned
-  std::vector<int> lev(n, -1), q, start;
-  q.reserve(n);
-  auto bfs = [&](int root) {
-    for (int v : q) lev[v] = -1;
-    q.assign(1, root);
-    start.assign(1, 0);
-    lev[root] = 0;
-    for (size_t h = 0; h < q.size(); ++h) {
-      const int v = q[h];
-      if (lev[v] == (int)start.size()) start.push_back((int)h);
+  // lev[v] its level (-1 for vertices not reached), start[l] q's first
+  // vertex of level l; two of them, the best so far and a trial
+  struct Bfs {
+    std::vector<int> lev, q, start;
+    int levels() const { return (int)start.size(); }
+  } bfs[2];
+  for (Bfs& t : bfs) t.lev.assign(n, -1), t.q.reserve(n);
+  auto search = [&](Bfs& t, int root) {
+    for (int v : t.q) t.lev[v] = -1;
+    t.q.assign(1, root);
+    t.start.assign(1, 0);
+    t.lev[root] = 0;
+    for (size_t h = 0; h < t.q.size(); ++h) {
+      const int v = t.q[h];
+      if (t.lev[v] == t.levels()) t.start.push_back((int)h);
       for (int k = xadj[v]; k < xadj[v + 1]; ++k)
-        if (lev[adj[k]] < 0) lev[adj[k]] = lev[v] + 1, q.push_back(adj[k]);
+        if (t.lev[adj[k]] < 0) t.lev[adj[k]] = t.lev[v] + 1, t.q.push_back(adj[k]);
     }
-    // start[l]: q's first vertex of level l (levels in order in q)
-    return (int)start.size();
   };
   std::vector<int> level(n, -1), count;  // level over all components, in a row
   for (int s = 0; s < n; ++s) {
     if (level[s] >= 0) continue;
-    bfs(s);
+    Bfs *best = &bfs[0], *trial = &bfs[1];
+    search(*trial, s);
     int root = s;  // of least degree in the component, lowest index first
-    for (int v : q)
+    for (int v : trial->q)
       if (deg(v) < deg(root) || (deg(v) == deg(root) && v < root)) root = v;
-    int nlev = bfs(root);
+    search(*best, root);
     for (int it = 0; it < 8; ++it) {  // George-Liu: to the last level's least-degree vertex while that goes further
-      int x = q[start[nlev - 1]];
-      for (size_t h = start[nlev - 1]; h < q.size(); ++h)
+      const std::vector<int>& q = best->q;
+      int x = q[best->start.back()];
+      for (size_t h = best->start.back(); h < q.size(); ++h)
         if (deg(q[h]) < deg(x)) x = q[h];
-      const int r0 = root, n0 = nlev;
-      nlev = bfs(x);
-      if (nlev <= n0) {
-        nlev = bfs(r0);
-        break;
-      }
-      root = x;
+      search(*trial, x);
+      if (trial->levels() <= best->levels()) break;
+      std::swap(best, trial);
     }
     const int off = (int)count.size();
-    count.resize(off + nlev, 0);
-    for (int v : q) level[v] = off + lev[v], ++count[off + lev[v]];
+    count.resize(off + best->levels(), 0);
+    for (int v : best->q) level[v] = off + best->lev[v], ++count[off + best->lev[v]];
   }
   // the separator level: of the levels leaving both sides 0.47 n, those at
   // most 1.25x the smallest, the most balanced of them (the larger side's
