@@ -181,10 +181,8 @@ int pfem_t3_j2_feap(const pfem_j2_params* mp, const double xe[6], const double u
 
 int pfem_t3_j2_project_feap(const pfem_j2_params* mp, const double xe[6], const double ue[6], const double* h1,
                             const double* h3, int nen, double* w, double* P) {
-  double gpn[PFEM_NHIST], gp[PFEM_NHIST], pe[6], sg[4], q[PFEM_NPROJ], wl[3], pq[3 * PFEM_NPROJ];
-  for (int i = 0; i < 5; ++i) gpn[i] = h3[i];
-  for (int i = 0; i < 6; ++i) gpn[5 + i] = h1[i];
-  const int err = pfem_t3_j2(mp, xe, ue, gpn, gp, nullptr, pe, sg);
+  double gp[PFEM_NHIST], pe[6], sg[4], q[PFEM_NPROJ], wl[3], pq[3 * PFEM_NPROJ];
+  const int err = t3_kernel(mp, xe, ue, h3, h1, gp, gp + 5, nullptr, pe, sg);
   for (int i = 0; i < PFEM_NHIST; ++i) q[i] = gp[i];
   for (int i = 0; i < 4; ++i) q[PFEM_NHIST + i] = sg[i];
   double fp2 = 0;

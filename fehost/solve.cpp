@@ -99,7 +99,7 @@ class Host {
       setup_history();
       setup_dofs();
       if (opt_.cholmod_serial >= 0) lin_.set_serial_cholmod(opt_.cholmod_serial > 0);
-      lin_.set_threads(opt_.threads > 0 ? opt_.threads : (int)std::thread::hardware_concurrency());
+      lin_.set_threads(threads());
       setup_pattern();
       check_elements();
       setup_chunks();
@@ -280,9 +280,10 @@ class Host {
   }
 
   // FEAP's ul (u, u - u_n, the last iterate's du) and xl of element e
-  void gather(int e) { gather(e, ul_.data(), xl_.data()); }
-  void gather(int e, double* ul, double* xl) const {
+  void gather(int e) {
     const int* ix = &dk_.ix[(size_t)nen_ * e];
+    double* ul = ul_.data();
+    double* xl = xl_.data();
     std::fill(ul, ul + (size_t)ndf_ * nen_ * 7, 0.0);
     std::fill(xl, xl + (size_t)ndm_ * nen_, 0.0);
     const size_t slot = (size_t)ndf_ * nen_;
@@ -451,6 +452,12 @@ class Host {
     pfemer_.ierr = 0;
   }
 
+  // RunOptions::threads resolved (0: one per processor), at most 4
+  int threads() const {
+    const int n = opt_.threads > 0 ? opt_.threads : (int)std::thread::hardware_concurrency();
+    return std::max(1, std::min(n, 4));
+  }
+
   void setup_chunks() {
     native_.assign(dk_.nummat, nullptr);
     nproj_.assign(dk_.nummat, nullptr);
@@ -495,8 +502,7 @@ class Host {
     }
     if (chunk_.empty()) return;  // node ranges overlap: one pass in element order
     setup_chunk_zero();
-    int n = opt_.threads > 0 ? opt_.threads : (int)std::thread::hardware_concurrency();
-    n = std::max(1, std::min(n, 4));
+    const int n = threads();
     scratch_.assign(n, Scratch{});
     for (auto& w : scratch_) {
       w.ul.assign((size_t)ndf_ * nen_ * 7, 0.0);
@@ -1461,7 +1467,7 @@ class Host {
       for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
         const int m = dk_.mat[e] - 1;
         if (pstyp_[m] <= 0 || !nproj_[m]) continue;
-        gather(e, w.ul.data(), w.xl.data());
+        gather_native(e, w.ul.data(), w.xl.data());
         std::fill(w.pw.begin(), w.pw.end(), 0.0);
         std::fill(w.ps.begin(), w.ps.end(), 0.0);
         double* h1 = heap_.data() + hoff_[e];
