@@ -31,7 +31,7 @@ namespace {
 // oversubscribes (futex storms; 1.8x the factorisation CPU of serial regions).
 // Serialising the regions through libgomp (max-active-levels 0) still costs a
 // futex wake-up system call per region barrier (77 000 per 8 factorisations:
-// a third of the factorisation time on this VM).  So while OmpSerial is alive,
+// a third of the factorisation time on this VM).  So while an OmpSerialScope is alive,
 // the calling thread's regions run as plain calls: GOMP_parallel below
 // interposes libgomp's (the executable's symbol wins) and calls the outlined
 // loop body once; CHOLMOD splits its static loops with omp_get_num_threads() /
@@ -56,13 +56,8 @@ const Omp& omp() {
   static const Omp o;
   return o;
 }
-thread_local int t_serial = 0;  // OmpSerial depth of this thread
+thread_local int t_serial = 0;  // OmpSerialScope depth of this thread
 std::atomic<long> g_plain_regions{0};
-struct OmpSerial {
-  bool on;
-  explicit OmpSerial(bool on_) : on(on_) { t_serial += on; }
-  ~OmpSerial() { t_serial -= on; }
-};
 
 // SuiteSparse's memory.  CHOLMOD allocates the factor's values anew for every
 // pattern, i.e. every PFEM step (20k particles: ~40 MB); glibc maps blocks
@@ -181,6 +176,47 @@ void use_block_cache() {
 namespace detail {
 OmpSerialScope::OmpSerialScope(bool on_) : on(on_) { t_serial += on; }
 OmpSerialScope::~OmpSerialScope() { t_serial -= on; }
+
+void start_cholmod(cholmod_common& cc) {
+  cholmod_start(&cc);
+  cc.supernodal = CHOLMOD_SUPERNODAL;
+  cc.print = 0;
+  cc.error_handler = nullptr;
+  // larger relaxed supernodes (CHOLMOD's default 4, 16, 48): fewer, bigger
+  // BLAS calls; ~25 % faster on 2D T3 meshes for a little more fill
+  // (32, 128, 384 and 8, 32, 96 measured slower on the 20k step)
+  cc.nrelax[0] = 16;
+  cc.nrelax[1] = 64;
+  cc.nrelax[2] = 192;
+}
+
+cholmod_sparse csc_view(int n, int* p, int* i, double* x) {
+  cholmod_sparse A{};
+  A.nrow = A.ncol = n;
+  A.nzmax = p[n];
+  A.p = p;
+  A.i = i;
+  A.x = x;
+  A.stype = 1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = x ? CHOLMOD_REAL : CHOLMOD_PATTERN;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  return A;
+}
+
+cholmod_dense dense_view(double* x, int n) {
+  cholmod_dense B{};
+  B.nrow = n;
+  B.ncol = 1;
+  B.nzmax = n;
+  B.d = n;
+  B.x = x;
+  B.xtype = CHOLMOD_REAL;
+  B.dtype = CHOLMOD_DOUBLE;
+  return B;
+}
 }  // namespace detail
 
 long LinearSolver::plain_regions() { return g_plain_regions.load(); }
@@ -215,10 +251,7 @@ struct LinearSolver::Impl {
   double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
 
   Impl() {
-    cholmod_start(&cc);
-    cc.supernodal = CHOLMOD_SUPERNODAL;
-    cc.print = 0;
-    cc.error_handler = nullptr;
+    detail::start_cholmod(cc);
     umfpack_di_defaults(control);
   }
   ~Impl() { clear(); cholmod_finish(&cc); }
@@ -245,17 +278,6 @@ void LinearSolver::set_pattern(int n, const int* Ap, const int* Ai, bool upper_o
   m_->Ai = Ai;
   m_->chol_ok = true;
   m_->use_chol = false;
-  std::memset(&m_->A, 0, sizeof m_->A);
-  m_->A.nrow = m_->A.ncol = n;
-  m_->A.nzmax = n > 0 ? Ap[n] : 0;
-  m_->A.p = const_cast<int*>(Ap);
-  m_->A.i = const_cast<int*>(Ai);
-  m_->A.stype = 1;  // symmetric, upper triangle used (lower entries ignored)
-  m_->A.itype = CHOLMOD_INT;
-  m_->A.xtype = CHOLMOD_REAL;
-  m_->A.dtype = CHOLMOD_DOUBLE;
-  m_->A.sorted = 1;
-  m_->A.packed = 1;
 }
 
 // Both triangles of the upper-only pattern, rows sorted, for UMFPACK.
@@ -312,7 +334,8 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
   if (s.n == 0) return true;
   s.use_split = false;
   if (symmetric && s.chol_ok) {
-    s.A.x = const_cast<double*>(Ax);
+    // symmetric, upper triangle used (lower entries ignored)
+    s.A = detail::csc_view(s.n, const_cast<int*>(s.Ap), const_cast<int*>(s.Ai), const_cast<double*>(Ax));
     if (!s.split_tried && !s.L && split_wanted()) {
       s.split_tried = true;
       if (threads_ >= 2 && detail::blas_info().concurrent && !s.team) s.team = std::make_unique<Team>(2);
@@ -342,13 +365,7 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
       // Nested dissection (METIS) above that.
       s.cc.nmethods = 1;
       s.cc.method[0].ordering = s.n > 300000 ? CHOLMOD_METIS : CHOLMOD_AMD;
-      // larger relaxed supernodes (CHOLMOD's default 4, 16, 48): fewer, bigger
-      // BLAS calls; ~25 % faster on 2D T3 meshes for a little more fill
-      // (32, 128, 384 and 8, 32, 96 measured slower on the 20k step)
-      s.cc.nrelax[0] = 16;
-      s.cc.nrelax[1] = 64;
-      s.cc.nrelax[2] = 192;
-      OmpSerial serial(serial_);
+      detail::OmpSerialScope serial(serial_);
       s.L = cholmod_analyze(&s.A, &s.cc);
       lnz_ = s.cc.lnz;
       flops_ = s.cc.fl;
@@ -358,7 +375,7 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
       }
     }
     {
-      OmpSerial serial(serial_);
+      detail::OmpSerialScope serial(serial_);
       cholmod_factorize(&s.A, s.L, &s.cc);
     }
     if (s.cc.status == CHOLMOD_OK) {
@@ -413,15 +430,8 @@ bool LinearSolver::solve(const double* b, double* x) {
     return true;
   }
   if (s.use_chol) {
-    cholmod_dense B{};
-    B.nrow = s.n;
-    B.ncol = 1;
-    B.nzmax = s.n;
-    B.d = s.n;
-    B.x = const_cast<double*>(b);
-    B.xtype = CHOLMOD_REAL;
-    B.dtype = CHOLMOD_DOUBLE;
-    OmpSerial serial(serial_);
+    cholmod_dense B = detail::dense_view(const_cast<double*>(b), s.n);
+    detail::OmpSerialScope serial(serial_);
     cholmod_dense* X = cholmod_solve(CHOLMOD_A, s.L, &B, &s.cc);
     if (!X) {
       why_ = "CHOLMOD solve failed";
@@ -443,7 +453,7 @@ bool LinearSolver::solve(const double* b, double* x) {
 
 }  // namespace fehost
 
-// OpenMP 4 entry point of a `#pragma omp parallel` region (see OmpSerial).
+// OpenMP 4 entry point of a `#pragma omp parallel` region (see OmpSerialScope).
 extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
   const auto& o = fehost::omp();
   if (!o.parallel || (fehost::t_serial > 0 && (!o.num_threads || o.num_threads() == 1))) {

@@ -33,36 +33,6 @@ Dense g_dense;
 // A separator larger than this (or than n / 4) is not worth a dense S.
 constexpr int kMaxSeparator = 2000;
 
-// CHOLMOD's view of an n x n CSC matrix (rows sorted) read by its upper
-// triangle; x null: the pattern only.
-cholmod_sparse csc_view(int n, int* p, int* i, double* x) {
-  cholmod_sparse A{};
-  A.nrow = A.ncol = n;
-  A.nzmax = p[n];
-  A.p = p;
-  A.i = i;
-  A.x = x;
-  A.stype = 1;
-  A.itype = CHOLMOD_INT;
-  A.xtype = x ? CHOLMOD_REAL : CHOLMOD_PATTERN;
-  A.dtype = CHOLMOD_DOUBLE;
-  A.sorted = 1;
-  A.packed = 1;
-  return A;
-}
-
-cholmod_dense dense_view(double* x, int n) {
-  cholmod_dense B{};
-  B.nrow = n;
-  B.ncol = 1;
-  B.nzmax = n;
-  B.d = n;
-  B.x = x;
-  B.xtype = CHOLMOD_REAL;
-  B.dtype = CHOLMOD_DOUBLE;
-  return B;
-}
-
 // f(0) and f(1): on the team's two threads when it has them, else in order.
 template <class F>
 void both(Team* team, F&& f) {
@@ -283,15 +253,7 @@ struct SplitCholesky::Part {
   int status = 0;  // of the last factor: as SplitCholesky::factor
   std::string why;
 
-  Part() {
-    cholmod_start(&cc);
-    cc.print = 0;
-    cc.error_handler = nullptr;
-    cc.supernodal = CHOLMOD_SUPERNODAL;
-    cc.nrelax[0] = 16;  // as LinearSolver's single factor
-    cc.nrelax[1] = 64;
-    cc.nrelax[2] = 192;
-  }
+  Part() { start_cholmod(cc); }
   ~Part() {
     free_factor();
     cholmod_finish(&cc);

@@ -10,6 +10,8 @@
 // The two subdomains run on two threads when there are two, else one after
 // the other: the same operations either way, so x is bit-identical.
 #pragma once
+#include <cholmod.h>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +19,14 @@
 namespace fehost {
 class Team;
 namespace detail {
+
+// CHOLMOD as LinearSolver's single factor and the split's parts use it
+// (linsolve.cpp): cholmod_start, supernodal, quiet, relaxed supernodes.
+void start_cholmod(cholmod_common& cc);
+// CHOLMOD's view of an n x n CSC matrix (rows sorted) read by its upper
+// triangle; x null: the pattern only.  And of a vector of n.
+cholmod_sparse csc_view(int n, int* p, int* i, double* x);
+cholmod_dense dense_view(double* x, int n);
 
 // While alive, the calling thread's CHOLMOD OpenMP regions run as plain calls
 // (linsolve.cpp, GOMP_parallel).
