@@ -106,20 +106,13 @@ feap_elmt_fn ElementLibrary::get(int n) const {
   return builtin(n);
 }
 
-native_elmt_fn ElementLibrary::native(int n) const {
-  if (origin(n) != "built-in") return nullptr;
+ElementLibrary::Native ElementLibrary::native(int n) const {
+  Native k;
+  if (origin(n) != "built-in") return k;
 #ifdef FEHOST_HAVE_ELMT01
-  if (n == 1) return &native01;
+  if (n == 1) k = {&native01, &project01};
 #endif
-  return nullptr;
-}
-
-native_proj_fn ElementLibrary::native_projection(int n) const {
-  if (origin(n) != "built-in") return nullptr;
-#ifdef FEHOST_HAVE_ELMT01
-  if (n == 1) return &project01;
-#endif
-  return nullptr;
+  return k;
 }
 
 std::string ElementLibrary::origin(int n) const {

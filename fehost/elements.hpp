@@ -40,10 +40,13 @@ class ElementLibrary {
   feap_elmt_fn get(int n) const;
   // Where USER n came from ("built-in" or the library path).
   std::string origin(int n) const;
-  // The reentrant form of USER n's isw 3 / 6, when USER n is a built-in that
-  // has one (else nullptr): safe on several threads at once.
-  native_elmt_fn native(int n) const;
-  native_proj_fn native_projection(int n) const;  // its isw 8, the same way
+  // The reentrant forms of USER n's passes, when USER n is a built-in that
+  // has them (else nullptr): safe on several threads at once.
+  struct Native {
+    native_elmt_fn passes = nullptr;      // isw 3, 6
+    native_proj_fn projection = nullptr;  // isw 8
+  };
+  Native native(int n) const;
 
  private:
   std::vector<void*> handles_;

@@ -465,8 +465,9 @@ class Host {
     if (!opt_.native_elements) return;
     for (int m = 0; m < dk_.nummat; ++m)
       if (dk_.mats[m].defined) {
-        native_[m] = lib_.native(dk_.mats[m].user);
-        if (native_[m]) nproj_[m] = lib_.native_projection(dk_.mats[m].user);
+        const ElementLibrary::Native k = lib_.native(dk_.mats[m].user);
+        native_[m] = k.passes;
+        nproj_[m] = k.projection;
       }
     long count = 0;
     for (int e = 0; e < numel_; ++e) count += native_[dk_.mat[e] - 1] != nullptr;
