@@ -1041,16 +1041,20 @@ class Host {
   // FEAP-style energy line search: g(s) = du . R(u0 + s du), g(0) = energy;
   // accept s when |g(s)| <= tol |g(0)|; regula falsi on [0, 1].  An element
   // failure at s halves it.
-  // The s = 1 pass is an isw 3 pass (RunOptions::line_search_tangent) unless
-  // Newton has converged (want_k false): when s = 1 is accepted the next TANG
-  // uses its tangent; R is the same.  After
-  // the search the state at the accepted s keeps its pass (evaluated_).
+  // The passes are isw 3 passes (RunOptions::line_search_tangent) unless
+  // Newton has converged (want_k false): when s is accepted the next TANG
+  // uses that tangent; R is the same.  At s < 1 only when the prescribed dofs
+  // are already at their targets: else the next TANG's R needs the bc
+  // correction, which g must not see.  After the search the state at the
+  // accepted s keeps its pass (evaluated_).
   bool line_search(const std::vector<double>& u0, double g0, double& s, bool want_k) {
     double s_eval = -1;  // the last successful pass was at u0 + s_eval du
     bool tang_eval = false;
+    bool at_targets = true;
+    for (size_t g = 0; g < u0.size() && at_targets; ++g) at_targets = eq_[g] >= 0 || !dk_.id[g] || u0[g] == target_[g];
     auto g_at = [&](double st, bool& ok) {
       apply_update(u0, st);
-      const bool with_k = st == 1.0 && want_k && opt_.line_search_tangent;
+      const bool with_k = (st == 1.0 || at_targets) && want_k && opt_.line_search_tangent;
       // u is at the prescribed targets (s = 1): the bc correction is zero
       ok = assemble(with_k ? 3 : 6, with_k) == 0;
       s_eval = ok ? st : -1;
