@@ -432,8 +432,8 @@ TEST(FehostNewton, LineSearchKeepsTheSolution) {
   EXPECT_NE(log.find("  step "), std::string::npos) << "no searched step on a deck that stalls without it\n" << log;
 }
 
-// The line search's s = 1 pass forms the tangent (isw 3) and the next TANG
-// uses it when s = 1 is accepted: the same log, bit for bit the same state,
+// The line search's passes form the tangent (isw 3) and the next TANG uses
+// it when their s is accepted: the same log, bit for bit the same state,
 // fewer element passes; Newton stays quadratic.
 TEST(FehostNewton, LineSearchTangentPassGivesIdenticalIterates) {
   if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
@@ -467,10 +467,17 @@ TEST(FehostNewton, LineSearchTangentPassGivesIdenticalIterates) {
   int full_steps = 0;
   std::istringstream in(log[1]);
   std::string line;
-  while (std::getline(in, line))
-    if (line.find("TANG it") != std::string::npos && line.find("  step ") == std::string::npos) ++full_steps;
+  int later_searches = 0;  // s < 1 with the prescribed dofs at their targets: a tangent pass too
+  while (std::getline(in, line)) {
+    if (line.find("TANG it") == std::string::npos) continue;
+    if (line.find("  step ") == std::string::npos)
+      ++full_steps;
+    else if (line.find("TANG it   1 ") == std::string::npos)
+      ++later_searches;
+  }
   EXPECT_GT(full_steps, 2);
-  EXPECT_LE(r[1].timing.assemblies, r[0].timing.assemblies - full_steps + 2);
+  EXPECT_GT(later_searches, 0) << log[1];
+  EXPECT_LE(r[1].timing.assemblies, r[0].timing.assemblies - full_steps - later_searches + 2);
   EXPECT_EQ(r[1].timing.factorizations, r[0].timing.factorizations);
   // the order at the last iterations of each step: still Newton's
   std::vector<std::vector<double>> steps;
