@@ -143,6 +143,8 @@ std::map<std::string, Key> key_table() {
                                else return false;
                                return true;
                              }};
+  t["drive.line_search_tol"] = real("a number > 0 and < 1", [](Case& c) -> double& { return c.drive.line_search_tol; },
+                                    [](double d) { return d > 0 && d < 1; });
   auto F = [&](const char* k, double Case::Drive::*m) {
     t[std::string("drive.") + k] = real("a number", [m](Case& c) -> double& { return c.drive.*m; },
                                         [](double) { return true; });

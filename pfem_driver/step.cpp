@@ -285,14 +285,14 @@ fehost::Deck build_deck(const Case& c, const Particles& p, const Mesh& m, const 
   // nodal history F(5) Fp(5) psi at the step start (elmt/pfem_elmt.h)
   d.nhist_n = PFEM_NHIST;
   d.nhist.assign(p.hist.begin(), p.hist.begin() + (size_t)PFEM_NHIST * np);
-  // BATCh: PROP,,1 / [LINE,,0.8] / [TOL,,tol] / DT,,1/substeps / LOOP,,substeps
+  // BATCh: PROP,,1 / [LINE,,line_search_tol] / [TOL,,tol] / DT,,1/substeps / LOOP,,substeps
   // { TIME / LOOP,,newton_iterations { TANG,,1 } } / STRE,NODE / REAC.
   // LINE: FEAP's energy line search; the step starts out of balance after
   // remeshing and the projection of the history, and full Newton steps can
   // invert elements before the iteration settles.
   std::vector<fehost::Command> b;
   b.push_back(cmd("prop", "", 1, 1));
-  if (c.drive.line_search) b.push_back(cmd("line", "", 1, 0.8));
+  if (c.drive.line_search) b.push_back(cmd("line", "", 1, c.drive.line_search_tol));
   if (c.drive.tolerance > 0) b.push_back(cmd("tol", "", 1, c.drive.tolerance));
   b.push_back(cmd("dt", "", 1, 1.0 / c.drive.substeps));
   fehost::Command newton = cmd("loop", "", 1, c.drive.newton_iterations);

@@ -249,6 +249,37 @@ TEST(DriverDeck, ToleranceKeyGoesIntoTheBatch) {
   EXPECT_THROW(parse_case_string(base + "tolerance = -1e-12\n", "t.case"), CaseError);
 }
 
+// [drive] line_search_tol: LINE,,line_search_tol in the step decks (default
+// FEAP's 0.8); no LINE record with line_search = no; out of (0, 1) is a case
+// error.
+TEST(DriverDeck, LineSearchTolKeyGoesIntoTheBatch) {
+  RealStep s = real_step();
+  auto line_of = [](const fehost::Deck& d) {
+    for (const auto& c : d.batches.at(0))
+      if (c.name == "line") return c.v[0];
+    return -1.0;
+  };
+  EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 0.8);
+  s.c.drive.line_search_tol = 0.4;
+  EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 0.4);
+  s.c.drive.line_search = false;
+  EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), -1.0);
+  const std::string base =
+      "[material]\nE = 210000\nnu = 0.3\nsy = 235\nk = 2100\nm = 1\n[pfem]\nalpha = 0.8\n[geometry]\nh = 0.2\n"
+      "length = 2\nheight = 1\n[tool]\ndepth_of_cut = 0.5\nrake_angle = 10\nclearance_angle = 7\n[drive]\n"
+      "total = 1\nsteps = 10\n";
+  EXPECT_EQ(parse_case_string(base + "line_search_tol = 0.5\n", "t.case").drive.line_search_tol, 0.5);
+  for (const char* bad : {"0", "1", "-0.2", "x"}) {
+    try {
+      parse_case_string(base + "line_search_tol = " + bad + "\n", "t.case");
+      ADD_FAILURE() << bad;
+    } catch (const CaseError& e) {
+      EXPECT_NE(std::string(e.what()).find("line_search_tol"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("t.case:"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // A step whose body has no triangle left fails like the text of its deck
 // would (numel = 0 in the control record), not inside fehost.
 TEST(DriverDeck, DeckWithoutElementsFailsCleanly) {
