@@ -228,15 +228,18 @@ TEST(DriverDeck, MessagesNameTheLineOfTheWrittenDeck) {
   EXPECT_NE(r.message.find("element 8"), std::string::npos) << r.message;
 }
 
+// The first value of the step deck's batch command NAME; -1 when it has none.
+static double batch_value(const fehost::Deck& d, const char* name) {
+  for (const auto& c : d.batches.at(0))
+    if (c.name == name) return c.v[0];
+  return -1.0;
+}
+
 // [drive] tolerance: TOL,,tolerance in the step decks (default 1e-12); 0 = no
 // TOL record (fehost's default 1e-16); out of [0, 1) is a case error.
 TEST(DriverDeck, ToleranceKeyGoesIntoTheBatch) {
   RealStep s = real_step();
-  auto tol_of = [](const fehost::Deck& d) {
-    for (const auto& c : d.batches.at(0))
-      if (c.name == "tol") return c.v[0];
-    return -1.0;
-  };
+  auto tol_of = [](const fehost::Deck& d) { return batch_value(d, "tol"); };
   EXPECT_EQ(tol_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 1e-12);
   s.c.drive.tolerance = 0;
   EXPECT_EQ(tol_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), -1.0);
@@ -254,11 +257,7 @@ TEST(DriverDeck, ToleranceKeyGoesIntoTheBatch) {
 // error.
 TEST(DriverDeck, LineSearchTolKeyGoesIntoTheBatch) {
   RealStep s = real_step();
-  auto line_of = [](const fehost::Deck& d) {
-    for (const auto& c : d.batches.at(0))
-      if (c.name == "line") return c.v[0];
-    return -1.0;
-  };
+  auto line_of = [](const fehost::Deck& d) { return batch_value(d, "line"); };
   EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 0.8);
   s.c.drive.line_search_tol = 0.4;
   EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 0.4);
