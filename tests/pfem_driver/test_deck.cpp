@@ -253,14 +253,13 @@ TEST(DriverDeck, ToleranceKeyGoesIntoTheBatch) {
 }
 
 // [drive] line_search_tol: LINE,,line_search_tol in the step decks (default
-// FEAP's 0.8); no LINE record with line_search = no; out of (0, 1) is a case
-// error.
+// 0.4); no LINE record with line_search = no; out of (0, 1) is a case error.
 TEST(DriverDeck, LineSearchTolKeyGoesIntoTheBatch) {
   RealStep s = real_step();
   auto line_of = [](const fehost::Deck& d) { return batch_value(d, "line"); };
-  EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 0.8);
-  s.c.drive.line_search_tol = 0.4;
   EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 0.4);
+  s.c.drive.line_search_tol = 0.8;
+  EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 0.8);
   s.c.drive.line_search = false;
   EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), -1.0);
   const std::string base =
