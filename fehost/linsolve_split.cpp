@@ -122,25 +122,35 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
     for (int k = Ap[c]; k < Ap[c + 1]; ++k)
       if (Ai[k] < c) adj[pos[Ai[k]]++] = c;
   auto deg = [&](int v) { return xadj[v + 1] - xadj[v]; };
-  // breadth-first search from root over its component: q in visit order,
-  // lev[v] its level (-1 for vertices not reached), start[l] q's first
-  // vertex of level l; two of them, the best so far and a trial
+  // breadth-first search from root over its component: q[0, nq) in visit
+  // order, lev[v] its level (-1 for vertices not reached), start[l] q's
+  // first vertex of level l; two of them, the best so far and a trial
   struct Bfs {
     std::vector<int> lev, q, start;
+    int nq = 0;
     int levels() const { return (int)start.size(); }
   } bfs[2];
-  for (Bfs& t : bfs) t.lev.assign(n, -1), t.q.reserve(n);
+  for (Bfs& t : bfs) t.lev.assign(n, -1), t.q.resize(n);
+  const int* xa = xadj.data();
+  const int* aj = adj.data();
   auto search = [&](Bfs& t, int root) {
-    for (int v : t.q) t.lev[v] = -1;
-    t.q.assign(1, root);
+    int* lev = t.lev.data();
+    int* q = t.q.data();
+    for (int h = 0; h < t.nq; ++h) lev[q[h]] = -1;
+    q[0] = root;
+    int nq = 1;
     t.start.assign(1, 0);
-    t.lev[root] = 0;
-    for (size_t h = 0; h < t.q.size(); ++h) {
-      const int v = t.q[h];
-      if (t.lev[v] == t.levels()) t.start.push_back((int)h);
-      for (int k = xadj[v]; k < xadj[v + 1]; ++k)
-        if (t.lev[adj[k]] < 0) t.lev[adj[k]] = t.lev[v] + 1, t.q.push_back(adj[k]);
+    lev[root] = 0;
+    for (int h = 0, l = 0; h < nq; ++h) {
+      const int v = q[h];
+      if (lev[v] > l) t.start.push_back(h), l = lev[v];
+      const int lv = l + 1;
+      for (int k = xa[v]; k < xa[v + 1]; ++k) {
+        const int w = aj[k];
+        if (lev[w] < 0) lev[w] = lv, q[nq++] = w;
+      }
     }
+    t.nq = nq;
   };
   std::vector<int> level(n, -1), count;  // level over all components, in a row
   for (int s = 0; s < n; ++s) {
@@ -148,13 +158,15 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
     Bfs *best = &bfs[0], *trial = &bfs[1];
     search(*trial, s);
     int root = s;  // of least degree in the component, lowest index first
-    for (int v : trial->q)
+    for (int h = 0; h < trial->nq; ++h) {
+      const int v = trial->q[h];
       if (deg(v) < deg(root) || (deg(v) == deg(root) && v < root)) root = v;
+    }
     search(*best, root);
     for (int it = 0; it < 8; ++it) {  // George-Liu: to the last level's least-degree vertex while that goes further
       const std::vector<int>& q = best->q;
       int x = q[best->start.back()];
-      for (size_t h = best->start.back(); h < q.size(); ++h)
+      for (int h = best->start.back(); h < best->nq; ++h)
         if (deg(q[h]) < deg(x)) x = q[h];
       search(*trial, x);
       if (trial->levels() <= best->levels()) break;
@@ -162,7 +174,10 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
     }
     const int off = (int)count.size();
     count.resize(off + best->levels(), 0);
-    for (int v : best->q) level[v] = off + best->lev[v], ++count[off + best->lev[v]];
+    for (int h = 0; h < best->nq; ++h) {
+      const int v = best->q[h];
+      level[v] = off + best->lev[v], ++count[off + best->lev[v]];
+    }
   }
   // the separator level: of the levels leaving both sides 0.47 n, those at
   // most 1.25x the smallest, the most balanced of them (the larger side's
@@ -304,7 +319,7 @@ struct SplitCholesky::Part {
       for (int c = 0; c < m; ++c)
         for (int k = p[c]; k < p[c + 1]; ++k) {
           const int a = ip[i[k]], b = ip[c];
-          e.insert(e.end(), {std::max(a, b), std::min(a, b), src[k]});
+          e.push_back(std::max(a, b)), e.push_back(std::min(a, b)), e.push_back(src[k]);
         }
       sorted_csc(m, e, p, i, src);
       A.p = p.data();
@@ -439,7 +454,17 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
   // 0 / 1 left / right, 2 separator: whole connected components when they
   // make two balanced sides (an empty separator), else level_bisect
   std::vector<int> where(n);
-  if (!split_components(n, Ap, Ai, where)) {
+  if (team && team->size() >= 2) {  // both at once (1.5-2 ms each on the 20k step)
+    std::vector<int> bisected(n);
+    bool comps = false;
+    both(team, [&](int h) {
+      if (h == 0)
+        comps = split_components(n, Ap, Ai, where);
+      else
+        level_bisect(n, Ap, Ai, bisected.data());
+    });
+    if (!comps) where.swap(bisected);
+  } else if (!split_components(n, Ap, Ai, where)) {
     level_bisect(n, Ap, Ai, where.data());
   }
   int count[3] = {0, 0, 0};
@@ -500,7 +525,7 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
         if ((wr != h && wr != 2) || (wc != h && wc != 2)) continue;
         int lr = wr == 2 ? q.na + loc[r] : loc[r], lc = wc == 2 ? q.na + loc[c] : loc[c];
         if (lr > lc) std::swap(lr, lc);
-        ent.insert(ent.end(), {lr, lc, k});
+        ent.push_back(lr), ent.push_back(lc), ent.push_back(k);  // (insert of a braced list: 3x slower)
       }
     }
     if (coupled[h]) return;
