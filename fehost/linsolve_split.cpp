@@ -156,13 +156,23 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
   for (int s = 0; s < n; ++s) {
     if (level[s] >= 0) continue;
     Bfs *best = &bfs[0], *trial = &bfs[1];
-    search(*trial, s);
-    int root = s;  // of least degree in the component, lowest index first
-    for (int h = 0; h < trial->nq; ++h) {
-      const int v = trial->q[h];
-      if (deg(v) < deg(root) || (deg(v) == deg(root) && v < root)) root = v;
+    // the root: of least degree in the component, lowest index first; the
+    // graph's if its search reaches all (connected: one search saved)
+    int root = s;
+    if (s == 0) {
+      for (int v = 1; v < n; ++v)
+        if (deg(v) < deg(root)) root = v;
+      search(*best, root);
     }
-    search(*best, root);
+    if (s > 0 || best->nq < n) {
+      search(*trial, s);
+      root = s;
+      for (int h = 0; h < trial->nq; ++h) {
+        const int v = trial->q[h];
+        if (deg(v) < deg(root) || (deg(v) == deg(root) && v < root)) root = v;
+      }
+      search(*best, root);
+    }
     for (int it = 0; it < 8; ++it) {  // George-Liu: to the last level's least-degree vertex while that goes further
       const std::vector<int>& q = best->q;
       int x = q[best->start.back()];
