@@ -106,7 +106,7 @@ bool split_components(int n, const int* Ap, const int* Ai, std::vector<int>& whe
 
 }  // namespace
 
-int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
+int level_bisect(int n, const int* Ap, const int* Ai, int* where, bool perpendicular) {
   if (n <= 0) return 0;
   // the graph: adjacency lists, each ascending
   std::vector<int> xadj(n + 1, 0);
@@ -129,8 +129,8 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
     std::vector<int> lev, q, start;
     int nq = 0;
     int levels() const { return (int)start.size(); }
-  } bfs[2];
-  for (Bfs& t : bfs) t.lev.assign(n, -1), t.q.resize(n);
+  } bfs[3];
+  for (int t = 0; t < 2; ++t) bfs[t].lev.assign(n, -1), bfs[t].q.resize(n);
   const int* xa = xadj.data();
   const int* aj = adj.data();
   auto search = [&](Bfs& t, int root) {
@@ -153,8 +153,11 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
     t.nq = nq;
   };
   std::vector<int> level(n, -1), count;  // level over all components, in a row
+  Bfs* last = nullptr;  // the last component's level structure
+  int ncomp = 0;
   for (int s = 0; s < n; ++s) {
     if (level[s] >= 0) continue;
+    ++ncomp;
     Bfs *best = &bfs[0], *trial = &bfs[1];
     // the root: of least degree in the component, lowest index first; the
     // graph's if its search reaches all (connected: one search saved)
@@ -188,6 +191,7 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
       const int v = best->q[h];
       level[v] = off + best->lev[v], ++count[off + best->lev[v]];
     }
+    last = best;
   }
   // the separator level: of the levels leaving both sides 0.47 n, those at
   // most 1.25x the smallest, the most balanced of them (the larger side's
@@ -210,19 +214,97 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
   }
   for (int v = 0; v < n; ++v) where[v] = level[v] < best ? 0 : level[v] > best ? 1 : 2;
   // a separator vertex with no neighbour on one side joins the other side
-  int ns = 0;
-  for (int v = 0; v < n; ++v) {
-    if (where[v] != 2) continue;
+  auto settle = [&](int* w, int v) {
     bool side[2] = {false, false};
     for (int k = xadj[v]; k < xadj[v + 1]; ++k)
-      if (where[adj[k]] < 2) side[where[adj[k]]] = true;
+      if (w[adj[k]] < 2) side[w[adj[k]]] = true;
     if (!side[1])
-      where[v] = 0;
+      w[v] = 0;
     else if (!side[0])
-      where[v] = 1;
-    else
-      ++ns;
-  }
+      w[v] = 1;
+    return side[0] && side[1];
+  };
+  int ns = 0;
+  for (int v = 0; v < n; ++v)
+    if (where[v] == 2) ns += settle(where, v);
+  if (!perpendicular || ncomp != 1 || n < 64) return ns;
+  // A level from a corner of a square runs along a diagonal.  Three more
+  // candidates on a connected graph: with A the root above, B the
+  // least-degree vertex of A's median level and D of B's last level (for a
+  // square: corners in the perpendicular direction), the vertices in the
+  // order of dist(X, v) - dist(Y, v) for (X, Y) = (A, B), (A, D), (B, D),
+  // split between two values nearest n / 2, and the separator the smaller
+  // of the two sides' vertices next to the other (straight across a square).
+  // The smallest separator leaving both sides 0.47 n wins, the level on a
+  // tie.  100k / 200k-dof square blocks: 1.6 / 4.9 instead of 2.6 / 7.3 Gflop
+  // a factorisation; the 20k cutting step's strip keeps its level.
+  const Bfs& a = *last;
+  Bfs& o = last == &bfs[0] ? bfs[1] : bfs[0];
+  Bfs& d = bfs[2];
+  auto least_degree = [&](const Bfs& t, int l) {
+    const int h1 = t.start[l], h2 = l + 1 < t.levels() ? t.start[l + 1] : t.nq;
+    int x = t.q[h1];
+    for (int h = h1; h < h2; ++h)
+      if (deg(t.q[h]) < deg(x) || (deg(t.q[h]) == deg(x) && t.q[h] < x)) x = t.q[h];
+    return x;
+  };
+  std::vector<int> wf(n), fv(n), order(n), bucket, sv;
+  auto candidate = [&](const Bfs& x, const Bfs& y) {
+    const int lo = -y.levels(), nb = x.levels() - lo + 1;
+    bucket.assign(nb + 1, 0);
+    for (int v = 0; v < n; ++v) fv[v] = x.lev[v] - y.lev[v], ++bucket[fv[v] - lo + 1];
+    for (int b = 0; b < nb; ++b) bucket[b + 1] += bucket[b];
+    for (int v = 0; v < n; ++v) order[bucket[fv[v] - lo]++] = v;
+    // order[0, h0) side 0: the boundary between two values of f nearest n / 2
+    int h0 = -1;
+    for (int e = 0, m = (n + 1) / 2; h0 < 0 && (m - e > 0 || m + e < n); ++e)
+      for (int h : {m - e, m + e})
+        if (h0 < 0 && h > 0 && h < n && fv[order[h]] != fv[order[h - 1]]) h0 = h;
+    if (h0 < 0) return;
+    for (int h = 0; h < n; ++h) wf[order[h]] = h < h0 ? 0 : 1;
+    // f changes by 2 at most along an edge: the vertices next to the other
+    // side lie in the band of f from f(order[h0]) - 2 to f(order[h0 - 1]) + 2
+    int b0 = h0, b1 = h0;
+    while (b0 > 0 && fv[order[b0 - 1]] >= fv[order[h0]] - 2) --b0;
+    while (b1 < n && fv[order[b1]] <= fv[order[h0 - 1]] + 2) ++b1;
+    int next[2] = {0, 0};  // vertices of each side next to the other
+    for (int h = b0; h < b1; ++h) {
+      const int v = order[h];
+      for (int k = xadj[v]; k < xadj[v + 1]; ++k)
+        if (wf[adj[k]] != wf[v]) {
+          ++next[wf[v]];
+          break;
+        }
+    }
+    const int sep = next[1] <= next[0] ? 1 : 0;
+    if (next[sep] >= ns) return;  // no smaller separator (before settling)
+    sv.clear();
+    for (int h = b0; h < b1; ++h) {
+      const int v = order[h];
+      if (wf[v] != sep) continue;
+      for (int k = xadj[v]; k < xadj[v + 1]; ++k)
+        if (wf[adj[k]] == 1 - sep) {
+          sv.push_back(v);
+          break;
+        }
+    }
+    for (int v : sv) wf[v] = 2;
+    std::sort(sv.begin(), sv.end());  // settled in index order, as the level's
+    int nsf = 0;
+    for (int v : sv) nsf += settle(wf.data(), v);
+    int cnt[3] = {0, 0, 0};
+    for (int v = 0; v < n; ++v) ++cnt[wf[v]];
+    if (nsf < ns && std::min(cnt[0], cnt[1]) >= 0.47 * n) {
+      std::copy(wf.begin(), wf.end(), where);
+      ns = nsf;
+    }
+  };
+  d.lev.assign(n, -1), d.q.resize(n);
+  search(o, least_degree(a, a.lev[a.q[n / 2]]));
+  search(d, least_degree(o, o.levels() - 1));
+  candidate(a, o);
+  candidate(a, d);
+  candidate(o, d);
   return ns;
 }
 

@@ -54,10 +54,13 @@ const BlasInfo& blas_info();
 // components' levels in a row); the separator one level: of those leaving
 // both sides >= 0.47 n and at most 1.25x the smallest such, the most
 // balanced, else the median level; less its vertices with no neighbour on
-// one side (they join the other).  Deterministic and without global state
-// (unlike METIS's bisection, whose random-number state is process-wide):
-// two threads may bisect at once.
-int level_bisect(int n, const int* Ap, const int* Ai, int* where);
+// one side (they join the other).  With perpendicular, on a connected graph,
+// also three splits by differences of distances from two peripheral
+// vertices (straight across a square, where a level runs along a
+// diagonal): the smallest separator leaving both sides >= 0.47 n wins.
+// Deterministic and without global state (unlike METIS's bisection, whose
+// random-number state is process-wide): two threads may bisect at once.
+int level_bisect(int n, const int* Ap, const int* Ai, int* where, bool perpendicular = true);
 
 class SplitCholesky {
  public:

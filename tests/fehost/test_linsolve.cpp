@@ -174,7 +174,9 @@ namespace {
 // dofs a node, + shift * I: SPD for shift > 0, indefinite for shift well
 // below 0.  Full CSC, rows sorted.  With gap, a second grid of m x m nodes
 // beside it, not coupled to the first (two components).
-Csc elastic(int m, double shift, bool gap = false) {
+// With checker, the cells' diagonals alternate in a checkerboard (as
+// bench/fehost.cpp's blocks).
+Csc elastic(int m, double shift, bool gap = false, bool checker = false) {
   const int nodes = m * m * (gap ? 2 : 1);
   const double nu = 0.3, f = 1.0 / ((1 + nu) * (1 - 2 * nu));
   const double D[3][3] = {{f * (1 - nu), f * nu, 0}, {f * nu, f * (1 - nu), 0}, {0, 0, f * (1 - 2 * nu) / 2}};
@@ -187,7 +189,9 @@ Csc elastic(int m, double shift, bool gap = false) {
     for (int a = 0; a + 1 < m; ++a)
       for (int b = 0; b + 1 < m; ++b) {
         const int o = g * m * m, n00 = o + a * m + b, n01 = n00 + 1, n10 = n00 + m, n11 = n10 + 1;
-        for (const auto& tri : {std::vector<int>{n00, n01, n11}, std::vector<int>{n00, n11, n10}}) {
+        const bool flip = checker && (a + b) % 2;
+        for (const auto& tri : flip ? std::vector<std::vector<int>>{{n00, n01, n10}, {n01, n11, n10}}
+                                    : std::vector<std::vector<int>>{{n00, n01, n11}, {n00, n11, n10}}) {
           double x[3], y[3];
           for (int k = 0; k < 3; ++k) x[k] = (tri[k] - o) % m, y[k] = (tri[k] - o) / m * 1.1;
           const double area = 0.5 * std::fabs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]));
@@ -280,6 +284,23 @@ TEST(FehostLinsolveSplit, ThreadCountIndependent) {
   const std::vector<double> x2 = solve_with(A, b, 1, 2, &u2);
   EXPECT_TRUE(u1 && u2);
   EXPECT_EQ(x1, x2);
+}
+
+// Alternating diagonals (the separator straight across, from level_bisect's
+// perpendicular candidates): the split agrees with the single factor, and
+// one thread with two bit for bit.
+TEST(FehostLinsolveSplit, CheckerGridAgrees) {
+  const Csc A = elastic(100, 1e-3, false, true);
+  const std::vector<double> b = rhs(A.n);
+  bool u1 = false, u2 = false;
+  int ns = 0;
+  const std::vector<double> x2 = solve_with(A, b, 1, 2, &u2, &ns);
+  const std::vector<double> x1 = solve_with(A, b, 1, 1, &u1);
+  EXPECT_TRUE(u1 && u2);
+  EXPECT_LE(ns, 2 * 100 + 4);
+  EXPECT_EQ(x1, x2);
+  EXPECT_LT(residual(A, x2, b), 1e-12);
+  EXPECT_LT(rel_diff(x2, solve_with(A, b, 0, 1)), 1e-12);
 }
 
 // Two components of equal size: an empty separator, S of size 0.
@@ -413,6 +434,32 @@ TEST(FehostLinsolveSplit, LevelBisectGrid) {
   int cu[3];
   EXPECT_EQ(bisect_checked(upper(A), cu), w);
   EXPECT_EQ(bisect_checked(A, cu), w);
+}
+
+// A square grid (2D elasticity, 2 dofs a node) with alternating diagonals:
+// the level from a corner runs along a diagonal (~1.4 m nodes); with the
+// perpendicular candidates the separator is a line of m nodes straight
+// across, balanced, and the same run after run.  With the diagonals all one
+// way the level is already straight, and stays.
+TEST(FehostLinsolveSplit, LevelBisectSquareStraight) {
+  for (int m : {60, 100, 141}) {
+    const Csc A = elastic(m, 1e-3, false, true);
+    std::vector<int> level_only(A.n);
+    const int ns_level = fehost::detail::level_bisect(A.n, A.p.data(), A.i.data(), level_only.data(), false);
+    int c[3];
+    const std::vector<int> w = bisect_checked(A, c);
+    std::printf("m %d: separator %d (level alone %d), sides %d %d\n", m, c[2], ns_level, c[0], c[1]);
+    EXPECT_LE(c[2], ns_level);
+    EXPECT_LE(c[2], 2 * m + 4) << "m = " << m;  // one line of m nodes
+    EXPECT_GE(std::min(c[0], c[1]), 0.47 * A.n);
+    EXPECT_GT(ns_level, 2 * m + 4);  // the diagonal
+    int c2[3];
+    EXPECT_EQ(bisect_checked(A, c2), w);
+    const Csc B = elastic(m, 1e-3);
+    std::vector<int> wb(B.n);
+    bisect_checked(B, c2);
+    EXPECT_EQ(c2[2], fehost::detail::level_bisect(B.n, B.p.data(), B.i.data(), wb.data(), false));
+  }
 }
 
 // A path: the middle vertex, the rest on either side; short paths and tiny
