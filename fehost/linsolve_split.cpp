@@ -303,8 +303,10 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where, bool perpendic
   search(o, least_degree(a, a.lev[a.q[n / 2]]));
   search(d, least_degree(o, o.levels() - 1));
   candidate(a, o);
-  candidate(a, d);
-  candidate(o, d);
+  if (d.q[0] != a.q[0]) {  // else (A, D) is no split and (B, D) is (A, B) reversed
+    candidate(a, d);
+    candidate(o, d);
+  }
   return ns;
 }
 
@@ -405,15 +407,31 @@ struct SplitCholesky::Part {
     // CHOLMOD's supernodal factorisation reads it as it is (an upper
     // triangle or a permutation costs a transpose in every factorisation)
     {
-      std::vector<int> ip(m), e;
+      // entries to buckets by new row (the larger index), then in bucket
+      // order to their new columns: rows arrive sorted
+      const size_t nz = i.size();
+      std::vector<int> ip(m), rp(m + 1, 0), cp(m + 1, 0), rc(nz), rs(nz);
       for (int k = 0; k < m; ++k) ip[perm[k]] = k;
-      e.reserve(3 * i.size());
       for (int c = 0; c < m; ++c)
         for (int k = p[c]; k < p[c + 1]; ++k) {
           const int a = ip[i[k]], b = ip[c];
-          e.push_back(std::max(a, b)), e.push_back(std::min(a, b)), e.push_back(src[k]);
+          ++rp[std::max(a, b) + 1], ++cp[std::min(a, b) + 1];
         }
-      sorted_csc(m, e, p, i, src);
+      for (int r = 0; r < m; ++r) rp[r + 1] += rp[r], cp[r + 1] += cp[r];
+      for (int c = 0; c < m; ++c)
+        for (int k = p[c]; k < p[c + 1]; ++k) {
+          const int a = ip[i[k]], b = ip[c], t = rp[std::max(a, b)]++;
+          rc[t] = std::min(a, b), rs[t] = src[k];
+        }
+      for (int r = m; r > 0; --r) rp[r] = rp[r - 1];  // back to the bucket starts
+      rp[0] = 0;
+      std::vector<int> next(cp.begin(), cp.end() - 1);
+      for (int r = 0; r < m; ++r)
+        for (int t = rp[r]; t < rp[r + 1]; ++t) {
+          const int d = next[rc[t]]++;
+          i[d] = r, src[d] = rs[t];
+        }
+      p.swap(cp);
       A.p = p.data();
       A.i = i.data();
       A.stype = -1;
