@@ -233,7 +233,7 @@ struct LinearSolver::Impl {
   // CHOLMOD
   cholmod_common cc;
   cholmod_factor* L = nullptr;
-  cholmod_sparse A{};
+  cholmod_sparse A{}, LA{};
   bool chol_ok = true;   // false once the tangent was not SPD: stay on UMFPACK
   bool use_chol = false; // what the last factor() used
   bool ever_chol = false, ever_umf = false;
@@ -245,6 +245,11 @@ struct LinearSolver::Impl {
   // UMFPACK on an upper-only pattern: both triangles, entry k from Ax[from[k]]
   std::vector<int> fp, fi, from;
   std::vector<double> fx;
+  // CHOLMOD's single factor: K permuted by its ordering (position k holds
+  // dof perm[k]), lower triangle, entry k from Ax[lsrc[k]]; L of it with the
+  // natural ordering (A is its view), and x / b in that order
+  std::vector<int> perm, lp, li, lsrc;
+  std::vector<double> lx, pb;
   // UMFPACK
   void* sym = nullptr;
   void* num = nullptr;
@@ -278,6 +283,40 @@ void LinearSolver::set_pattern(int n, const int* Ap, const int* Ai, bool upper_o
   m_->Ai = Ai;
   m_->chol_ok = true;
   m_->use_chol = false;
+}
+
+// The lower triangle of P K P' (position k holds dof perm[k]) from K's upper
+// triangle (rows <= column read), rows sorted: entries to buckets by new row
+// (the larger index), then in bucket order into their new columns; entry t
+// from Ap's entry src[t].
+static void lower_permuted(int n, const int* Ap, const int* Ai, const std::vector<int>& perm, std::vector<int>& p,
+                           std::vector<int>& i, std::vector<int>& src) {
+  std::vector<int> ip(n), rp(n + 1, 0);
+  p.assign(n + 1, 0);
+  for (int k = 0; k < n; ++k) ip[perm[k]] = k;
+  for (int c = 0; c < n; ++c)
+    for (int k = Ap[c]; k < Ap[c + 1]; ++k)
+      if (Ai[k] <= c) {
+        const int a = ip[Ai[k]], b = ip[c];
+        ++rp[std::max(a, b) + 1], ++p[std::min(a, b) + 1];
+      }
+  for (int r = 0; r < n; ++r) rp[r + 1] += rp[r], p[r + 1] += p[r];
+  const size_t nz = p[n];
+  std::vector<int> rc(nz), rs(nz), next(rp.begin(), rp.end() - 1);
+  for (int c = 0; c < n; ++c)
+    for (int k = Ap[c]; k < Ap[c + 1]; ++k)
+      if (Ai[k] <= c) {
+        const int a = ip[Ai[k]], b = ip[c], t = next[std::max(a, b)]++;
+        rc[t] = std::min(a, b), rs[t] = k;
+      }
+  i.assign(nz, 0);
+  src.assign(nz, 0);
+  next.assign(p.begin(), p.end() - 1);
+  for (int r = 0; r < n; ++r)
+    for (int t = rp[r]; t < rp[r + 1]; ++t) {
+      const int d = next[rc[t]]++;
+      i[d] = r, src[d] = rs[t];
+    }
 }
 
 // Both triangles of the upper-only pattern, rows sorted, for UMFPACK.
@@ -366,17 +405,35 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
       s.cc.nmethods = 1;
       s.cc.method[0].ordering = s.n > 300000 ? CHOLMOD_METIS : CHOLMOD_AMD;
       detail::OmpSerialScope serial(serial_);
-      s.L = cholmod_analyze(&s.A, &s.cc);
-      lnz_ = s.cc.lnz;
-      flops_ = s.cc.fl;
-      if (!s.L) {
+      cholmod_factor* L0 = cholmod_analyze(&s.A, &s.cc);
+      if (!L0) {
         why_ = "CHOLMOD analysis failed (status " + std::to_string(s.cc.status) + ")";
         return false;
       }
+      // K permuted by L0's ordering, its lower triangle, factorised with L0
+      // relabelled as of the natural ordering (its symbolic factor is that
+      // of the permuted matrix: the ordering is postordered): CHOLMOD's
+      // supernodal factorisation then reads it without the transpose it
+      // makes of an upper triangle or a permutation in every factorisation
+      int* P0 = static_cast<int*>(L0->Perm);
+      s.perm.assign(P0, P0 + s.n);
+      for (int k = 0; k < s.n; ++k) P0[k] = k;
+      if (L0->IPerm)
+        for (int k = 0; k < s.n; ++k) static_cast<int*>(L0->IPerm)[k] = k;
+      L0->ordering = CHOLMOD_NATURAL;
+      s.L = L0;
+      lnz_ = s.cc.lnz;
+      flops_ = s.cc.fl;
+      lower_permuted(s.n, s.Ap, s.Ai, s.perm, s.lp, s.li, s.lsrc);
+      s.lx.assign(s.lsrc.size(), 0.0);
+      s.pb.assign(s.n, 0.0);
+      s.LA = detail::csc_view(s.n, s.lp.data(), s.li.data(), s.lx.data());
+      s.LA.stype = -1;
     }
     {
+      for (size_t k = 0; k < s.lsrc.size(); ++k) s.lx[k] = Ax[s.lsrc[k]];
       detail::OmpSerialScope serial(serial_);
-      cholmod_factorize(&s.A, s.L, &s.cc);
+      cholmod_factorize(&s.LA, s.L, &s.cc);
     }
     if (s.cc.status == CHOLMOD_OK) {
       s.use_chol = s.ever_chol = true;
@@ -430,14 +487,16 @@ bool LinearSolver::solve(const double* b, double* x) {
     return true;
   }
   if (s.use_chol) {
-    cholmod_dense B = detail::dense_view(const_cast<double*>(b), s.n);
+    for (int k = 0; k < s.n; ++k) s.pb[k] = b[s.perm[k]];
+    cholmod_dense B = detail::dense_view(s.pb.data(), s.n);
     detail::OmpSerialScope serial(serial_);
     cholmod_dense* X = cholmod_solve(CHOLMOD_A, s.L, &B, &s.cc);
     if (!X) {
       why_ = "CHOLMOD solve failed";
       return false;
     }
-    std::memcpy(x, X->x, sizeof(double) * s.n);
+    const double* w = static_cast<const double*>(X->x);
+    for (int k = 0; k < s.n; ++k) x[s.perm[k]] = w[k];
     cholmod_free_dense(&X, &s.cc);
     return true;
   }

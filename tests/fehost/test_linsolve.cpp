@@ -367,6 +367,55 @@ TEST(FehostLinsolveSplit, SmallMatrixStaysSingle) {
   EXPECT_FALSE(used);
 }
 
+// The single factor (K permuted by its ordering, stored as the lower
+// triangle, factorised without CHOLMOD's per-factorisation transpose) gives
+// CHOLMOD's own x on the upper triangle bit for bit: both patterns, new
+// values on one pattern, AMD as LinearSolver's single factor uses it.
+TEST(FehostLinsolve, SingleFactorAsCholmodOwn) {
+  Csc A = elastic(40, 1e-3, false, true);
+  const std::vector<double> b = rhs(A.n);
+  cholmod_common cc;
+  fehost::detail::start_cholmod(cc);
+  cc.nmethods = 1;
+  cc.method[0].ordering = CHOLMOD_AMD;
+  fehost::LinearSolver s, su;
+  s.set_split(0), su.set_split(0);
+  s.set_pattern(A.n, A.p.data(), A.i.data());
+  Csc U = upper(A);
+  su.set_pattern(U.n, U.p.data(), U.i.data(), true);
+  for (int rep = 0; rep < 2; ++rep) {
+    if (rep == 1) {
+      for (int c = 0; c < A.n; ++c)  // new values, the same pattern
+        for (int k = A.p[c]; k < A.p[c + 1]; ++k)
+          if (A.i[k] == c) A.x[k] *= 1.1 + 0.1 * std::sin(0.3 * c);  // larger: still SPD
+      const Csc U1 = upper(A);
+      std::copy(U1.x.begin(), U1.x.end(), U.x.begin());
+    }
+    cholmod_sparse V = fehost::detail::csc_view(U.n, U.p.data(), U.i.data(), U.x.data());
+    cholmod_factor* L = cholmod_analyze(&V, &cc);
+    ASSERT_TRUE(L);
+    ASSERT_TRUE(cholmod_factorize(&V, L, &cc));
+    ASSERT_EQ(cc.status, CHOLMOD_OK);
+    cholmod_dense B = fehost::detail::dense_view(const_cast<double*>(b.data()), A.n);
+    cholmod_dense* X = cholmod_solve(CHOLMOD_A, L, &B, &cc);
+    ASSERT_TRUE(X);
+    const double* xr = static_cast<const double*>(X->x);
+    const std::vector<double> ref(xr, xr + A.n);
+    cholmod_free_dense(&X, &cc);
+    cholmod_free_factor(&L, &cc);
+    std::vector<double> x(A.n), xu(A.n);
+    ASSERT_TRUE(s.factor(A.x.data(), true)) << s.why();
+    ASSERT_TRUE(s.solve(b.data(), x.data()));
+    ASSERT_TRUE(su.factor(U.x.data(), true)) << su.why();
+    ASSERT_TRUE(su.solve(b.data(), xu.data()));
+    EXPECT_FALSE(s.split_used());
+    EXPECT_EQ(s.used(), "cholmod");
+    EXPECT_EQ(x, ref) << "factorisation " << rep;
+    EXPECT_EQ(xu, ref) << "factorisation " << rep;
+  }
+  cholmod_finish(&cc);
+}
+
 // ---------------------------------------------------------------- level_bisect
 namespace {
 
