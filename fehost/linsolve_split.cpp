@@ -608,7 +608,8 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
       if (where[g] == h) q.glob[loc[g]] = g;
     for (int t = 0; t < ns_; ++t) q.glob[q.na + t] = sep_[t];
   }
-  // entries (rows <= column) to the parts, each part's on its thread:
+  // entries (rows <= column) to the parts, each part's on its thread from
+  // its own columns (an entry between the sides is in a column of one):
   // (row, column, source) with row <= column in local numbering; C's into
   // both and (thread 0) into S's list
   c_src_.clear(), c_pos_.clear();
@@ -617,8 +618,8 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
     Part& q = *part_[h];
     std::vector<int> ent;
     ent.reserve(3 * (size_t)Ap[n] * (q.m + 1) / n);
-    for (int c = 0; c < n; ++c) {
-      const int wc = where[c];
+    for (int j = 0; j < q.m; ++j) {
+      const int c = q.glob[j], wc = where[c];
       for (int k = Ap[c]; k < Ap[c + 1]; ++k) {
         const int r = Ai[k];
         if (r > c) continue;  // CHOLMOD reads the upper triangle only
