@@ -303,10 +303,8 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where, bool perpendic
   search(o, least_degree(a, a.lev[a.q[n / 2]]));
   search(d, least_degree(o, o.levels() - 1));
   candidate(a, o);
-  if (d.q[0] != a.q[0]) {  // else (A, D) is no split and (B, D) is (A, B) reversed
-    candidate(a, d);
-    candidate(o, d);
-  }
+  candidate(a, d);
+  candidate(o, d);  // also when D is A: (B, A) splits ties of (A, B) otherwise
   return ns;
 }
 
