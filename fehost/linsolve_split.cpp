@@ -106,7 +106,7 @@ bool split_components(int n, const int* Ap, const int* Ai, std::vector<int>& whe
 
 }  // namespace
 
-int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
+int level_bisect(int n, const int* Ap, const int* Ai, int* where, bool perpendicular) {
   if (n <= 0) return 0;
   // the graph: adjacency lists, each ascending
   std::vector<int> xadj(n + 1, 0);
@@ -122,39 +122,64 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
     for (int k = Ap[c]; k < Ap[c + 1]; ++k)
       if (Ai[k] < c) adj[pos[Ai[k]]++] = c;
   auto deg = [&](int v) { return xadj[v + 1] - xadj[v]; };
-  // breadth-first search from root over its component: q in visit order,
-  // lev[v] its level (-1 for vertices not reached), start[l] q's first
-  // vertex of level l; two of them, the best so far and a trial
+  // breadth-first search from root over its component: q[0, nq) in visit
+  // order, lev[v] its level (-1 for vertices not reached), start[l] q's
+  // first vertex of level l; two of them, the best so far and a trial
   struct Bfs {
     std::vector<int> lev, q, start;
+    int nq = 0;
     int levels() const { return (int)start.size(); }
-  } bfs[2];
-  for (Bfs& t : bfs) t.lev.assign(n, -1), t.q.reserve(n);
+  } bfs[3];
+  for (int t = 0; t < 2; ++t) bfs[t].lev.assign(n, -1), bfs[t].q.resize(n);
+  const int* xa = xadj.data();
+  const int* aj = adj.data();
   auto search = [&](Bfs& t, int root) {
-    for (int v : t.q) t.lev[v] = -1;
-    t.q.assign(1, root);
+    int* lev = t.lev.data();
+    int* q = t.q.data();
+    for (int h = 0; h < t.nq; ++h) lev[q[h]] = -1;
+    q[0] = root;
+    int nq = 1;
     t.start.assign(1, 0);
-    t.lev[root] = 0;
-    for (size_t h = 0; h < t.q.size(); ++h) {
-      const int v = t.q[h];
-      if (t.lev[v] == t.levels()) t.start.push_back((int)h);
-      for (int k = xadj[v]; k < xadj[v + 1]; ++k)
-        if (t.lev[adj[k]] < 0) t.lev[adj[k]] = t.lev[v] + 1, t.q.push_back(adj[k]);
+    lev[root] = 0;
+    for (int h = 0, l = 0; h < nq; ++h) {
+      const int v = q[h];
+      if (lev[v] > l) t.start.push_back(h), l = lev[v];
+      const int lv = l + 1;
+      for (int k = xa[v]; k < xa[v + 1]; ++k) {
+        const int w = aj[k];
+        if (lev[w] < 0) lev[w] = lv, q[nq++] = w;
+      }
     }
+    t.nq = nq;
   };
   std::vector<int> level(n, -1), count;  // level over all components, in a row
+  Bfs* last = nullptr;  // the last component's level structure
+  int ncomp = 0;
   for (int s = 0; s < n; ++s) {
     if (level[s] >= 0) continue;
+    ++ncomp;
     Bfs *best = &bfs[0], *trial = &bfs[1];
-    search(*trial, s);
-    int root = s;  // of least degree in the component, lowest index first
-    for (int v : trial->q)
-      if (deg(v) < deg(root) || (deg(v) == deg(root) && v < root)) root = v;
-    search(*best, root);
+    // the root: of least degree in the component, lowest index first; the
+    // graph's if its search reaches all (connected: one search saved)
+    int root = s;
+    if (s == 0) {
+      for (int v = 1; v < n; ++v)
+        if (deg(v) < deg(root)) root = v;
+      search(*best, root);
+    }
+    if (s > 0 || best->nq < n) {
+      search(*trial, s);
+      root = s;
+      for (int h = 0; h < trial->nq; ++h) {
+        const int v = trial->q[h];
+        if (deg(v) < deg(root) || (deg(v) == deg(root) && v < root)) root = v;
+      }
+      search(*best, root);
+    }
     for (int it = 0; it < 8; ++it) {  // George-Liu: to the last level's least-degree vertex while that goes further
       const std::vector<int>& q = best->q;
       int x = q[best->start.back()];
-      for (size_t h = best->start.back(); h < q.size(); ++h)
+      for (int h = best->start.back(); h < best->nq; ++h)
         if (deg(q[h]) < deg(x)) x = q[h];
       search(*trial, x);
       if (trial->levels() <= best->levels()) break;
@@ -162,7 +187,11 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
     }
     const int off = (int)count.size();
     count.resize(off + best->levels(), 0);
-    for (int v : best->q) level[v] = off + best->lev[v], ++count[off + best->lev[v]];
+    for (int h = 0; h < best->nq; ++h) {
+      const int v = best->q[h];
+      level[v] = off + best->lev[v], ++count[off + best->lev[v]];
+    }
+    last = best;
   }
   // the separator level: of the levels leaving both sides 0.47 n, those at
   // most 1.25x the smallest, the most balanced of them (the larger side's
@@ -185,19 +214,97 @@ int level_bisect(int n, const int* Ap, const int* Ai, int* where) {
   }
   for (int v = 0; v < n; ++v) where[v] = level[v] < best ? 0 : level[v] > best ? 1 : 2;
   // a separator vertex with no neighbour on one side joins the other side
-  int ns = 0;
-  for (int v = 0; v < n; ++v) {
-    if (where[v] != 2) continue;
+  auto settle = [&](int* w, int v) {
     bool side[2] = {false, false};
     for (int k = xadj[v]; k < xadj[v + 1]; ++k)
-      if (where[adj[k]] < 2) side[where[adj[k]]] = true;
+      if (w[adj[k]] < 2) side[w[adj[k]]] = true;
     if (!side[1])
-      where[v] = 0;
+      w[v] = 0;
     else if (!side[0])
-      where[v] = 1;
-    else
-      ++ns;
-  }
+      w[v] = 1;
+    return side[0] && side[1];
+  };
+  int ns = 0;
+  for (int v = 0; v < n; ++v)
+    if (where[v] == 2) ns += settle(where, v);
+  if (!perpendicular || ncomp != 1 || n < 64) return ns;
+  // A level from a corner of a square runs along a diagonal.  Three more
+  // candidates on a connected graph: with A the root above, B the
+  // least-degree vertex of A's median level and D of B's last level (for a
+  // square: corners in the perpendicular direction), the vertices in the
+  // order of dist(X, v) - dist(Y, v) for (X, Y) = (A, B), (A, D), (B, D),
+  // split between two values nearest n / 2, and the separator the smaller
+  // of the two sides' vertices next to the other (straight across a square).
+  // The smallest separator leaving both sides 0.47 n wins, the level on a
+  // tie.  100k / 200k-dof square blocks: 1.6 / 4.9 instead of 2.6 / 7.3 Gflop
+  // a factorisation; the 20k cutting step's strip keeps its level.
+  const Bfs& a = *last;
+  Bfs& o = last == &bfs[0] ? bfs[1] : bfs[0];
+  Bfs& d = bfs[2];
+  auto least_degree = [&](const Bfs& t, int l) {
+    const int h1 = t.start[l], h2 = l + 1 < t.levels() ? t.start[l + 1] : t.nq;
+    int x = t.q[h1];
+    for (int h = h1; h < h2; ++h)
+      if (deg(t.q[h]) < deg(x) || (deg(t.q[h]) == deg(x) && t.q[h] < x)) x = t.q[h];
+    return x;
+  };
+  std::vector<int> wf(n), fv(n), order(n), bucket, sv;
+  auto candidate = [&](const Bfs& x, const Bfs& y) {
+    const int lo = -y.levels(), nb = x.levels() - lo + 1;
+    bucket.assign(nb + 1, 0);
+    for (int v = 0; v < n; ++v) fv[v] = x.lev[v] - y.lev[v], ++bucket[fv[v] - lo + 1];
+    for (int b = 0; b < nb; ++b) bucket[b + 1] += bucket[b];
+    for (int v = 0; v < n; ++v) order[bucket[fv[v] - lo]++] = v;
+    // order[0, h0) side 0: the boundary between two values of f nearest n / 2
+    int h0 = -1;
+    for (int e = 0, m = (n + 1) / 2; h0 < 0 && (m - e > 0 || m + e < n); ++e)
+      for (int h : {m - e, m + e})
+        if (h0 < 0 && h > 0 && h < n && fv[order[h]] != fv[order[h - 1]]) h0 = h;
+    if (h0 < 0) return;
+    for (int h = 0; h < n; ++h) wf[order[h]] = h < h0 ? 0 : 1;
+    // f changes by 2 at most along an edge: the vertices next to the other
+    // side lie in the band of f from f(order[h0]) - 2 to f(order[h0 - 1]) + 2
+    int b0 = h0, b1 = h0;
+    while (b0 > 0 && fv[order[b0 - 1]] >= fv[order[h0]] - 2) --b0;
+    while (b1 < n && fv[order[b1]] <= fv[order[h0 - 1]] + 2) ++b1;
+    int next[2] = {0, 0};  // vertices of each side next to the other
+    for (int h = b0; h < b1; ++h) {
+      const int v = order[h];
+      for (int k = xadj[v]; k < xadj[v + 1]; ++k)
+        if (wf[adj[k]] != wf[v]) {
+          ++next[wf[v]];
+          break;
+        }
+    }
+    const int sep = next[1] <= next[0] ? 1 : 0;
+    if (next[sep] >= ns) return;  // no smaller separator (before settling)
+    sv.clear();
+    for (int h = b0; h < b1; ++h) {
+      const int v = order[h];
+      if (wf[v] != sep) continue;
+      for (int k = xadj[v]; k < xadj[v + 1]; ++k)
+        if (wf[adj[k]] == 1 - sep) {
+          sv.push_back(v);
+          break;
+        }
+    }
+    for (int v : sv) wf[v] = 2;
+    std::sort(sv.begin(), sv.end());  // settled in index order, as the level's
+    int nsf = 0;
+    for (int v : sv) nsf += settle(wf.data(), v);
+    int cnt[3] = {0, 0, 0};
+    for (int v = 0; v < n; ++v) ++cnt[wf[v]];
+    if (nsf < ns && std::min(cnt[0], cnt[1]) >= 0.47 * n) {
+      std::copy(wf.begin(), wf.end(), where);
+      ns = nsf;
+    }
+  };
+  d.lev.assign(n, -1), d.q.resize(n);
+  search(o, least_degree(a, a.lev[a.q[n / 2]]));
+  search(d, least_degree(o, o.levels() - 1));
+  candidate(a, o);
+  candidate(a, d);
+  candidate(o, d);  // also when D is A: (B, A) splits ties of (A, B) otherwise
   return ns;
 }
 
@@ -298,15 +405,31 @@ struct SplitCholesky::Part {
     // CHOLMOD's supernodal factorisation reads it as it is (an upper
     // triangle or a permutation costs a transpose in every factorisation)
     {
-      std::vector<int> ip(m), e;
+      // entries to buckets by new row (the larger index), then in bucket
+      // order to their new columns: rows arrive sorted
+      const size_t nz = i.size();
+      std::vector<int> ip(m), rp(m + 1, 0), cp(m + 1, 0), rc(nz), rs(nz);
       for (int k = 0; k < m; ++k) ip[perm[k]] = k;
-      e.reserve(3 * i.size());
       for (int c = 0; c < m; ++c)
         for (int k = p[c]; k < p[c + 1]; ++k) {
           const int a = ip[i[k]], b = ip[c];
-          e.insert(e.end(), {std::max(a, b), std::min(a, b), src[k]});
+          ++rp[std::max(a, b) + 1], ++cp[std::min(a, b) + 1];
         }
-      sorted_csc(m, e, p, i, src);
+      for (int r = 0; r < m; ++r) rp[r + 1] += rp[r], cp[r + 1] += cp[r];
+      for (int c = 0; c < m; ++c)
+        for (int k = p[c]; k < p[c + 1]; ++k) {
+          const int a = ip[i[k]], b = ip[c], t = rp[std::max(a, b)]++;
+          rc[t] = std::min(a, b), rs[t] = src[k];
+        }
+      for (int r = m; r > 0; --r) rp[r] = rp[r - 1];  // back to the bucket starts
+      rp[0] = 0;
+      std::vector<int> next(cp.begin(), cp.end() - 1);
+      for (int r = 0; r < m; ++r)
+        for (int t = rp[r]; t < rp[r + 1]; ++t) {
+          const int d = next[rc[t]]++;
+          i[d] = r, src[d] = rs[t];
+        }
+      p.swap(cp);
       A.p = p.data();
       A.i = i.data();
       A.stype = -1;
@@ -439,7 +562,17 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
   // 0 / 1 left / right, 2 separator: whole connected components when they
   // make two balanced sides (an empty separator), else level_bisect
   std::vector<int> where(n);
-  if (!split_components(n, Ap, Ai, where)) {
+  if (team && team->size() >= 2) {  // both at once (1.5-2 ms each on the 20k step)
+    std::vector<int> bisected(n);
+    bool comps = false;
+    both(team, [&](int h) {
+      if (h == 0)
+        comps = split_components(n, Ap, Ai, where);
+      else
+        level_bisect(n, Ap, Ai, bisected.data());
+    });
+    if (!comps) where.swap(bisected);
+  } else if (!split_components(n, Ap, Ai, where)) {
     level_bisect(n, Ap, Ai, where.data());
   }
   int count[3] = {0, 0, 0};
@@ -473,7 +606,8 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
       if (where[g] == h) q.glob[loc[g]] = g;
     for (int t = 0; t < ns_; ++t) q.glob[q.na + t] = sep_[t];
   }
-  // entries (rows <= column) to the parts, each part's on its thread:
+  // entries (rows <= column) to the parts, each part's on its thread from
+  // its own columns (an entry between the sides is in a column of one):
   // (row, column, source) with row <= column in local numbering; C's into
   // both and (thread 0) into S's list
   c_src_.clear(), c_pos_.clear();
@@ -482,8 +616,8 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
     Part& q = *part_[h];
     std::vector<int> ent;
     ent.reserve(3 * (size_t)Ap[n] * (q.m + 1) / n);
-    for (int c = 0; c < n; ++c) {
-      const int wc = where[c];
+    for (int j = 0; j < q.m; ++j) {
+      const int c = q.glob[j], wc = where[c];
       for (int k = Ap[c]; k < Ap[c + 1]; ++k) {
         const int r = Ai[k];
         if (r > c) continue;  // CHOLMOD reads the upper triangle only
@@ -500,7 +634,7 @@ bool SplitCholesky::analyze(int n, const int* Ap, const int* Ai, Team* team, boo
         if ((wr != h && wr != 2) || (wc != h && wc != 2)) continue;
         int lr = wr == 2 ? q.na + loc[r] : loc[r], lc = wc == 2 ? q.na + loc[c] : loc[c];
         if (lr > lc) std::swap(lr, lc);
-        ent.insert(ent.end(), {lr, lc, k});
+        ent.push_back(lr), ent.push_back(lc), ent.push_back(k);  // (insert of a braced list: 3x slower)
       }
     }
     if (coupled[h]) return;
