@@ -26,6 +26,19 @@ using native_elmt_fn = int (*)(const double* d, const double* ul, const double* 
 using native_proj_fn = int (*)(const double* d, const double* ul, const double* xl, const double* h1,
                                const double* h3, int ndf, int ndm, int nen, double* p, double* s, int* iste);
 
+// An element's isw 2 likewise, on xl (ndm x nen) alone: 0 when it passes its
+// check, else its error code (the host then calls the element through FEAP's
+// protocol for its message and report).
+using native_check_fn = int (*)(const double* d, const double* xl, int ndm, int nen);
+
+// An element's isw 14 likewise: its history blocks h1 = nh1, h2 = nh2,
+// h3 = nh3 (out) from the nodal history of /pfemnh/ (the record of node n,
+// 1-based, at nodal + nhnp (n - 1); nhnp = 0: none) and its nodes ix (nen, as
+// FEAP's ix).  Returns 0, or non-zero when it cannot (the host then calls the
+// element through FEAP's protocol).
+using native_init_fn = int (*)(const double* nodal, long nhnp, const int* ix, int nen, double* h1, double* h2,
+                               double* h3);
+
 class ElementLibrary {
  public:
   ElementLibrary() = default;
@@ -45,6 +58,9 @@ class ElementLibrary {
   struct Native {
     native_elmt_fn passes = nullptr;      // isw 3, 6
     native_proj_fn projection = nullptr;  // isw 8
+    int components = 0;                   // the components projection sets (iste)
+    native_check_fn check = nullptr;      // isw 2
+    native_init_fn init = nullptr;        // isw 14
   };
   Native native(int n) const;
 

@@ -53,6 +53,10 @@ struct RunOptions {
   // every element through FEAP's protocol on the caller, in element order.
   int threads = 0;
   bool native_elements = true;
+  // With native_elements: the element check (isw 2) and the history
+  // initialisation (isw 14) of those built-ins called directly, on the caller
+  // (false: through FEAP's protocol; the same history bit for bit)
+  bool native_setup = true;
 };
 
 // The N of a command line's --threads N: a whole number from 1 to 64, else 0.

@@ -183,8 +183,9 @@ class Host {
   // with the odd ones whose neighbours are done.  The other elements follow
   // through FEAP's protocol on the caller.
   static constexpr int kMaxChunks = 32, kMinChunked = 2048;
-  std::vector<native_elmt_fn> native_;  // per material
-  std::vector<native_proj_fn> nproj_;   // per material, isw 8
+  std::vector<ElementLibrary::Native> nat_;  // per material: the built-in's native forms (native_elements)
+  std::vector<native_elmt_fn> native_;  // per material, isw 3 / 6 in the chunks
+  std::vector<native_proj_fn> nproj_;   // per material, isw 8 in the chunks
   std::vector<int> chunk_;              // chunk bounds (chunks + 1); empty: no chunks
   // odd chunk c waits for the even chunks chunk_wait_[chunk_wait_off_[c] ..)
   std::vector<int> chunk_wait_off_, chunk_wait_;
@@ -332,6 +333,7 @@ class Host {
     nh1_.assign(nm, 0);
     nh3_.assign(nm, 0);
     pstyp_.assign(nm, 0);
+    nat_.assign(nm, ElementLibrary::Native{});
     pfem_set_dinput(&dinput_cb);
     u_.assign((size_t)ndf_ * numnp_, 0.0);
     un_ = du_iter_ = u_;
@@ -384,6 +386,7 @@ class Host {
       nh1_[m] = (int)hdata_.nh1;
       nh3_[m] = (int)hdata_.nh3;
       pstyp_[m] = eldata_.pstyp;
+      if (opt_.native_elements) nat_[m] = lib_.native(mt.user);
     }
     pfem_set_dinput(nullptr);
   }
@@ -406,8 +409,18 @@ class Host {
     } else {
       pfemnh_ = {0, 0};
     }
-    // isw = 14: history initialisation
+    // isw = 14: history initialisation (native: directly, else and when it
+    // cannot through FEAP's protocol)
+    const double* nodal = dk_.nhist_n > 0 ? heap_.data() + nhist_base_ : nullptr;
     for (int e = 0; e < numel_; ++e) {
+      const int m = dk_.mat[e] - 1;
+      if (opt_.native_setup && nat_[m].init) {
+        double* h1 = heap_.data() + hoff_[e];
+        if (!nat_[m].init(nodal, pfemnh_.nhnp, &dk_.ix[(size_t)nen_ * e], nen_, h1, h1 + nh1_[m], h1 + 2 * nh1_[m])) {
+          ++res_.timing.element_calls;
+          continue;
+        }
+      }
       pfemer_.ierr = 0;
       if (call(e, 14))
         throw DeckError(dk_.file + ":" + std::to_string(dk_.elem_line[e]) + ": element " + std::to_string(e + 1) +
@@ -442,7 +455,16 @@ class Host {
   }
 
   void check_elements() {
+    std::vector<double> ul((size_t)ndf_ * nen_), xl((size_t)ndm_ * nen_);
     for (int e = 0; e < numel_; ++e) {
+      const int m = dk_.mat[e] - 1;
+      if (opt_.native_setup && nat_[m].check) {  // a failure is reported through the protocol
+        gather_native(e, ul.data(), xl.data());
+        if (!nat_[m].check(d_[m].data(), xl.data(), ndm_, nen_)) {
+          ++res_.timing.element_calls;
+          continue;
+        }
+      }
       pfemer_.ierr = 0;
       if (call(e, 2))
         throw DeckError(dk_.file + ":" + std::to_string(dk_.elem_line[e]) + ": element " + std::to_string(e + 1) +
@@ -463,12 +485,10 @@ class Host {
     nproj_.assign(dk_.nummat, nullptr);
     chunk_.clear();
     if (!opt_.native_elements) return;
-    for (int m = 0; m < dk_.nummat; ++m)
-      if (dk_.mats[m].defined) {
-        const ElementLibrary::Native k = lib_.native(dk_.mats[m].user);
-        native_[m] = k.passes;
-        nproj_[m] = k.projection;
-      }
+    for (int m = 0; m < dk_.nummat; ++m) {
+      native_[m] = nat_[m].passes;
+      nproj_[m] = nat_[m].projection;
+    }
     long count = 0;
     for (int e = 0; e < numel_; ++e) count += native_[dk_.mat[e] - 1] != nullptr;
     if (count < kMinChunked) return;
@@ -649,43 +669,48 @@ class Host {
     Ax_.assign(Ai_.size(), 0.0);
     res_.nnz = (long)Ai_.size();
     // scatter map: the free rows of node b in a column are consecutive, so one
-    // search per (column, node) instead of per entry.  Built as nst x nst
-    // places (-1: not stored) per element, kept compact: a branch per entry
-    // on a pattern that changes from element to element costs more than the
-    // add itself.
+    // search per (column, node) instead of per entry.  The loops run over
+    // k = j + ndf bn + nst cj in increasing order and store every entry,
+    // advancing by whether it is kept: no branch per entry (on a pattern that
+    // changes from element to element a branch costs more than the store).
+    const int nss = nst_ * nst_;
     scat_off_.assign((size_t)numel_ + 1, 0);
-    scat_pos_.clear();
-    scat_k_.clear();
-    scat_pos_.reserve((size_t)numel_ * (full_ ? nst_ * nst_ : nst_ * (nst_ + 1) / 2));
-    scat_k_.reserve(scat_pos_.capacity());
-    std::vector<int> sc((size_t)nst_ * nst_);
+    scat_pos_.resize((size_t)numel_ * (full_ ? nss : nst_ * (nst_ + 1) / 2) + nss);
+    scat_k_.resize(scat_pos_.size());
+    std::vector<int> leq(nst_);  // the element's equations (-1: none)
+    size_t cnt = 0;
     for (int e = 0; e < numel_; ++e) {
+      if (cnt + nss > scat_pos_.size()) {  // repeated nodes: more than the triangle
+        scat_pos_.resize(2 * scat_pos_.size());
+        scat_k_.resize(scat_pos_.size());
+      }
+      int* po = scat_pos_.data();
+      unsigned short* ko = scat_k_.data();
       const int* ix = &dk_.ix[(size_t)nen_ * e];
-      std::fill(sc.begin(), sc.end(), -1);
-      for (int a = 0; a < nen_; ++a) {
-        if (ix[a] <= 0) continue;
-        for (int i = 0; i < ndf_; ++i) {
-          const int c = eq_[(size_t)ndf_ * (ix[a] - 1) + i];
-          if (c < 0) continue;
-          const int cj = i + ndf_ * a;
-          const int* cb = Ai_.data() + Ap_[c];
-          const int* ce = Ai_.data() + Ap_[c + 1];
-          for (int bn = 0; bn < nen_; ++bn) {
-            const int m = ix[bn] - 1;
-            if (m < 0 || !nfree[m]) continue;
-            int pos = (int)(std::lower_bound(cb, ce, eq0[m]) - Ai_.data());
-            for (int j = 0; j < ndf_; ++j)
-              if (kept(eq_[(size_t)ndf_ * m + j], c)) sc[j + ndf_ * bn + nst_ * cj] = pos++;
+      for (int a = 0; a < nen_; ++a)
+        for (int i = 0; i < ndf_; ++i) leq[i + ndf_ * a] = ix[a] > 0 ? eq_[(size_t)ndf_ * (ix[a] - 1) + i] : -1;
+      for (int cj = 0; cj < nst_; ++cj) {
+        const int c = leq[cj];
+        if (c < 0) continue;
+        const int* cb = Ai_.data() + Ap_[c];
+        const int* ce = Ai_.data() + Ap_[c + 1];
+        for (int bn = 0; bn < nen_; ++bn) {
+          const int m = ix[bn] - 1;
+          if (m < 0 || !nfree[m]) continue;
+          int pos = (int)(std::lower_bound(cb, ce, eq0[m]) - Ai_.data());
+          for (int j = 0; j < ndf_; ++j) {
+            const int keep = kept(leq[j + ndf_ * bn], c);
+            po[cnt] = pos;
+            ko[cnt] = (unsigned short)(j + ndf_ * bn + nst_ * cj);
+            cnt += keep;
+            pos += keep;
           }
         }
       }
-      for (int k = 0; k < nst_ * nst_; ++k)
-        if (sc[k] >= 0) {
-          scat_pos_.push_back(sc[k]);
-          scat_k_.push_back((unsigned short)k);
-        }
-      scat_off_[e + 1] = (long)scat_pos_.size();
+      scat_off_[e + 1] = (long)cnt;
     }
+    scat_pos_.resize(cnt);
+    scat_k_.resize(cnt);
     lin_.set_pattern(neq_, Ap_.data(), Ai_.data(), !full_);
     R_.assign(neq_, 0.0);
     sol_.assign(neq_, 0.0);
@@ -1424,15 +1449,20 @@ class Host {
   }
 
   // isw = 8: lumped projection (FEAPpv seproj), divided by the weights.
+  // proj_ holds the weights and as many components as the elements may set:
+  // a native projection's count, kMaxProj for an element through the protocol.
   void project() {
     if (proj_current_) return;
     Timer t(res_.timing.output);
-    proj_.assign((size_t)numnp_ * (kMaxProj + 1), 0.0);
+    const bool chunked = !chunk_.empty();
+    int ncomp = 0;
+    for (int m = 0; m < dk_.nummat; ++m)
+      if (pstyp_[m] > 0) ncomp = std::max(ncomp, chunked && nproj_[m] ? nat_[m].components : kMaxProj);
+    proj_.assign((size_t)numnp_ * (ncomp + 1), 0.0);
     prstrs_.nph = feap_hr_offset(proj_.data());
     prstrs_.ner = 0;
     double* dt = proj_.data();
     double* st = proj_.data() + numnp_;
-    const bool chunked = !chunk_.empty();
     int nstr = chunked ? project_chunks(dt, st) : 0;
     for (int e = 0; e < numel_; ++e) {
       const int m = dk_.mat[e] - 1;
@@ -1448,9 +1478,12 @@ class Host {
     pfemer_.ierr = 0;
     npstr_ = nstr;
     nodal_.assign((size_t)npstr_ * numnp_, 0.0);
-    for (int n = 0; n < numnp_; ++n)
-      if (dt[n] > 0)
-        for (int c = 0; c < npstr_; ++c) nodal_[(size_t)c * numnp_ + n] = st[n + (size_t)numnp_ * c] / dt[n];
+    for (int c = 0; c < npstr_; ++c) {
+      const double* sc = st + (size_t)numnp_ * c;
+      double* out = nodal_.data() + (size_t)numnp_ * c;
+      for (int n = 0; n < numnp_; ++n)
+        if (dt[n] > 0) out[n] = sc[n] / dt[n];
+    }
     proj_current_ = true;
     if (proj_names_.empty()) proj_names_ = projection_names(npstr_);
   }
@@ -1470,7 +1503,7 @@ class Host {
         if (pstyp_[m] <= 0 || !nproj_[m]) continue;
         gather_native(e, w.ul.data(), w.xl.data());
         std::fill(w.pw.begin(), w.pw.end(), 0.0);
-        std::fill(w.ps.begin(), w.ps.end(), 0.0);
+        std::fill(w.ps.begin(), w.ps.begin() + (size_t)nen_ * nat_[m].components, 0.0);  // what it sets
         double* h1 = heap_.data() + hoff_[e];
         int iste = 0;
         nproj_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], ndf_, ndm_, nen_, w.pw.data(),

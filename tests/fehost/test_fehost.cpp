@@ -595,6 +595,14 @@ TEST(FehostElementPasses, MixedNativeAndProtocolElementsZeroTheWholeMatrix) {
   EXPECT_EQ(r[1].newton_iterations, r[0].newton_iterations);
   EXPECT_LE((r[1].u - r[0].u).cwiseAbs().maxCoeff(), 1e-12 * r[0].u.cwiseAbs().maxCoeff());
   EXPECT_LE((r[1].reaction - r[0].reaction).cwiseAbs().maxCoeff(), 1e-9 * r[0].reaction.cwiseAbs().maxCoeff());
+  // the projection: USER 1's 17 components beside USER 5's 6 through the
+  // protocol, in storage sized for the protocol's (kMaxProj)
+  for (int t = 1; t <= 3; ++t) {
+    ASSERT_EQ(r[t].nodal.rows(), PFEM_NPROJ);
+    EXPECT_TRUE(r[t].nodal == r[1].nodal) << t << " threads";
+  }
+  ASSERT_EQ(r[0].nodal.rows(), PFEM_NPROJ);
+  EXPECT_LE((r[1].nodal - r[0].nodal).cwiseAbs().maxCoeff(), 1e-9 * r[0].nodal.cwiseAbs().maxCoeff());
 }
 
 // A node pulled through its neighbours (30 cells, so that every back-tracked
@@ -621,6 +629,71 @@ TEST(FehostElementPasses, ElementFailureNamesTheLowestElementAsInElementOrder) {
   EXPECT_FALSE(a.ok);
   EXPECT_NE(a.message.find("inverted element"), std::string::npos) << a.message;
   EXPECT_EQ(a.message, c.message);
+}
+
+// The element check (isw 2) and history initialisation (isw 14) of USER 1
+// called directly (RunOptions::native_setup) give the history FEAP's protocol
+// gives, bit for bit: a block with a nodal history that varies from node to
+// node.
+TEST(FehostElementPasses, NativeSetupEqualsTheProtocolSetup) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(40, 30, 4.0, 3.0, 0.3);
+  DeckSpec s;
+  tension_bcs(b, 0.01, s, true);
+  for (int n = 1; n <= b.numnp(); ++n) {
+    const double t = 0.37 * n;
+    // a plastic F_p close to F_old: elastic strains below yield
+    const double f11 = 1 + 0.004 * std::sin(t), f12 = 0.002 * std::cos(t), e = 0.0003 * std::sin(2 * t);
+    const double rec[PFEM_NHIST] = {f11, f12, 0.0, 1 / f11, 1.0, f11 + e, f12, 0.0, 1 / (f11 + e), 1.0,
+                                    0.003 * (1 + std::sin(t))};
+    s.nhis += "  " + std::to_string(n);
+    for (double v : rec) s.nhis += ", " + num(v);
+    s.nhis += "\n";
+  }
+  s.batch = time_loop(1, 1.0, 25, "    LINE,,0.8\n") + "  STRE,NODE\n";
+  s.after = kRamp;
+  const fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "setup.inp");
+  fehost::RunOptions o = quiet_opts(false);
+  o.threads = 2;
+  const fehost::RunResult a = fehost::solve(d, o);
+  o.native_setup = false;
+  const fehost::RunResult c = fehost::solve(d, o);
+  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_TRUE(c.ok) << c.message;
+  EXPECT_GT(a.element_chunks, 0);
+  EXPECT_EQ(a.cutbacks, 0);
+  EXPECT_TRUE(a.u == c.u);
+  EXPECT_TRUE(a.reaction == c.reaction);
+  EXPECT_TRUE(a.nodal == c.nodal);
+  EXPECT_EQ(a.newton_iterations, c.newton_iterations);
+  EXPECT_EQ(a.timing.element_calls, c.timing.element_calls);
+  ASSERT_EQ(a.nodal.rows(), PFEM_NPROJ);
+  EXPECT_GT(a.nodal.row(PFEM_NHIST - 1).maxCoeff(), 0.002);  // psi: the nodal history reached the elements
+}
+
+// An inverted element fails the native check as it fails the protocol's: the
+// same deck error (the protocol call reports it).
+TEST(FehostElementPasses, NativeCheckReportsAnInvertedElementAsTheProtocol) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  Block b = make_block(40, 30, 4.0, 3.0, 0.3);
+  std::swap(b.t[3 * 1000 + 1], b.t[3 * 1000 + 2]);  // element 1001 clockwise
+  DeckSpec s;
+  tension_bcs(b, 0.03, s, true);
+  s.batch = time_loop(1, 1.0, 25);
+  s.after = kRamp;
+  const fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "inv.inp");
+  std::string what[2];
+  for (int k = 0; k < 2; ++k) {
+    fehost::RunOptions o = quiet_opts(false);
+    o.native_setup = k == 0;
+    try {
+      fehost::solve(d, o);
+    } catch (const fehost::DeckError& e) {
+      what[k] = e.what();
+    }
+  }
+  EXPECT_NE(what[0].find("element 1001 failed the element check"), std::string::npos) << what[0];
+  EXPECT_EQ(what[0], what[1]);
 }
 
 // ---------------------------------------------------------------- history
