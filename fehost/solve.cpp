@@ -100,6 +100,8 @@ class Host {
       setup_dofs();
       if (opt_.cholmod_serial >= 0) lin_.set_serial_cholmod(opt_.cholmod_serial > 0);
       lin_.set_threads(threads());
+      // the element team, for the scatter map already (setup_chunks: the passes)
+      if (threads() > 1 && numel_ >= kMinChunked) team_ = std::make_unique<Team>(threads());
       setup_pattern();
       check_elements();
       setup_chunks();
@@ -534,7 +536,7 @@ class Host {
       w.pw.assign(nen_, 0.0);
       w.ps.assign((size_t)nen_ * kMaxProj, 0.0);
     }
-    if (n > 1) team_ = std::make_unique<Team>(n);
+    if (n > 1 && !team_) team_ = std::make_unique<Team>(n);
     res_.element_chunks = (int)chunk_.size() - 1;
     res_.element_threads = n;
   }
@@ -620,12 +622,17 @@ class Host {
           for (int b = 0; b < nen_; ++b)
             if (ix[b] > 0) adj[fill[ix[a] - 1]++] = ix[b] - 1;
     }
-    std::vector<int> nlen(numnp_);  // unique neighbours of node n: adj[noff[n] .. + nlen[n]]
+    // unique neighbours of node n: adj[noff[n] .. + nlen[n]], sorted; the
+    // duplicates dropped first (a mark per node), so only the few left are sorted
+    std::vector<int> nlen(numnp_), mark(numnp_, -1);
     for (int n = 0; n < numnp_; ++n) {
       int* b = adj.data() + noff[n];
-      int* e = adj.data() + noff[n + 1];
-      std::sort(b, e);
-      nlen[n] = (int)(std::unique(b, e) - b);
+      int k = 0;
+      for (int* q = b, *e = adj.data() + noff[n + 1]; q < e; ++q)
+        if (mark[*q] != n) mark[*q] = n, b[k++] = *q;
+      for (int i = 1; i < k; ++i)  // insertion sort
+        for (int j = i; j > 0 && b[j - 1] > b[j]; --j) std::swap(b[j - 1], b[j]);
+      nlen[n] = k;
     }
     // free dofs per node and the first free equation of each node
     std::vector<int> nfree(numnp_, 0), eq0(numnp_, -1);
@@ -668,49 +675,86 @@ class Host {
       }
     Ax_.assign(Ai_.size(), 0.0);
     res_.nnz = (long)Ai_.size();
-    // scatter map: the free rows of node b in a column are consecutive, so one
-    // search per (column, node) instead of per entry.  The loops run over
+    // scatter map: the free rows of node b in a column are consecutive, and
+    // the columns of one node's free dofs (consecutive equations) hold the
+    // rows of its first column (then, in the upper triangle, its own later
+    // equations at the end): one search per pair of nodes, in the first
+    // column, instead of one per entry.  The loops run over
     // k = j + ndf bn + nst cj in increasing order and store every entry,
     // advancing by whether it is kept: no branch per entry (on a pattern that
     // changes from element to element a branch costs more than the store).
     const int nss = nst_ * nst_;
+    const size_t per = full_ ? nss : nst_ * (nst_ + 1) / 2;  // entries of an element of distinct nodes
     scat_off_.assign((size_t)numel_ + 1, 0);
-    scat_pos_.resize((size_t)numel_ * (full_ ? nss : nst_ * (nst_ + 1) / 2) + nss);
-    scat_k_.resize(scat_pos_.size());
-    std::vector<int> leq(nst_);  // the element's equations (-1: none)
-    size_t cnt = 0;
-    for (int e = 0; e < numel_; ++e) {
-      if (cnt + nss > scat_pos_.size()) {  // repeated nodes: more than the triangle
-        scat_pos_.resize(2 * scat_pos_.size());
-        scat_k_.resize(scat_pos_.size());
-      }
-      int* po = scat_pos_.data();
-      unsigned short* ko = scat_k_.data();
-      const int* ix = &dk_.ix[(size_t)nen_ * e];
-      for (int a = 0; a < nen_; ++a)
-        for (int i = 0; i < ndf_; ++i) leq[i + ndf_ * a] = ix[a] > 0 ? eq_[(size_t)ndf_ * (ix[a] - 1) + i] : -1;
-      for (int cj = 0; cj < nst_; ++cj) {
-        const int c = leq[cj];
-        if (c < 0) continue;
-        const int* cb = Ai_.data() + Ap_[c];
-        const int* ce = Ai_.data() + Ap_[c + 1];
-        for (int bn = 0; bn < nen_; ++bn) {
-          const int m = ix[bn] - 1;
-          if (m < 0 || !nfree[m]) continue;
-          int pos = (int)(std::lower_bound(cb, ce, eq0[m]) - Ai_.data());
-          for (int j = 0; j < ndf_; ++j) {
-            const int keep = kept(leq[j + ndf_ * bn], c);
-            po[cnt] = pos;
-            ko[cnt] = (unsigned short)(j + ndf_ * bn + nst_ * cj);
-            cnt += keep;
-            pos += keep;
+    // in parts of consecutive elements on the team, each into its own buffer
+    // (the first into scat_pos_, scat_k_), joined in element order
+    const int nparts = team_ && numel_ >= kMinChunked ? team_->size() : 1;
+    std::vector<std::vector<int>> ppos(nparts - 1);
+    std::vector<std::vector<unsigned short>> pk(nparts - 1);
+    std::vector<size_t> pcnt(nparts, 0);
+    const auto part = [&](int t) {
+      const int e0 = (int)((long)numel_ * t / nparts), e1 = (int)((long)numel_ * (t + 1) / nparts);
+      std::vector<int>& P = t ? ppos[t - 1] : scat_pos_;
+      std::vector<unsigned short>& K = t ? pk[t - 1] : scat_k_;
+      P.resize((size_t)(e1 - e0) * per + nss);
+      K.resize(P.size());
+      std::vector<int> leq(nst_), off(nen_);  // the element's equations (-1: none); node offsets in a column
+      size_t cnt = 0;
+      for (int e = e0; e < e1; ++e) {
+        if (cnt + nss > P.size()) {  // repeated nodes: more than the triangle
+          P.resize(2 * P.size());
+          K.resize(P.size());
+        }
+        int* po = P.data();
+        unsigned short* ko = K.data();
+        const int* ix = &dk_.ix[(size_t)nen_ * e];
+        for (int a = 0; a < nen_; ++a)
+          for (int i = 0; i < ndf_; ++i) leq[i + ndf_ * a] = ix[a] > 0 ? eq_[(size_t)ndf_ * (ix[a] - 1) + i] : -1;
+        for (int a = 0; a < nen_; ++a) {
+          if (ix[a] <= 0 || !nfree[ix[a] - 1]) continue;
+          const int c0 = eq0[ix[a] - 1];
+          const int* cb = Ai_.data() + Ap_[c0];
+          const int* ce = Ai_.data() + Ap_[c0 + 1];
+          for (int bn = 0; bn < nen_; ++bn) {
+            const int m = ix[bn] - 1;
+            // a node whose rows lie beyond the column keeps none of them there
+            off[bn] = m < 0 || !nfree[m] ? -1 : (int)(std::lower_bound(cb, ce, eq0[m]) - cb);
+          }
+          for (int i = 0; i < ndf_; ++i) {
+            const int cj = i + ndf_ * a, c = leq[cj];
+            if (c < 0) continue;
+            for (int bn = 0; bn < nen_; ++bn) {
+              if (off[bn] < 0) continue;
+              int pos = Ap_[c] + off[bn];
+              for (int j = 0; j < ndf_; ++j) {
+                const int keep = kept(leq[j + ndf_ * bn], c);
+                po[cnt] = pos;
+                ko[cnt] = (unsigned short)(j + ndf_ * bn + nst_ * cj);
+                cnt += keep;
+                pos += keep;
+              }
+            }
           }
         }
+        scat_off_[e + 1] = (long)cnt;  // within the part
       }
-      scat_off_[e + 1] = (long)cnt;
+      pcnt[t] = cnt;
+    };
+    if (nparts > 1)
+      team_->run(part);
+    else
+      part(0);
+    size_t total = 0;
+    for (size_t c : pcnt) total += c;
+    scat_pos_.resize(total);
+    scat_k_.resize(total);
+    for (int t = 1; t < nparts; ++t) {
+      const size_t base = scat_off_[(size_t)((long)numel_ * t / nparts)];  // the earlier parts, joined
+      std::copy(ppos[t - 1].begin(), ppos[t - 1].begin() + pcnt[t], scat_pos_.begin() + base);
+      std::copy(pk[t - 1].begin(), pk[t - 1].begin() + pcnt[t], scat_k_.begin() + base);
+      for (int e = (int)((long)numel_ * t / nparts); e < (int)((long)numel_ * (t + 1) / nparts); ++e)
+        scat_off_[e + 1] += (long)base;
     }
-    scat_pos_.resize(cnt);
-    scat_k_.resize(cnt);
     lin_.set_pattern(neq_, Ap_.data(), Ai_.data(), !full_);
     R_.assign(neq_, 0.0);
     sol_.assign(neq_, 0.0);
