@@ -222,7 +222,7 @@ class Host {
   bool line_search_ = false;
   double ls_tol_ = 0.8;
 
-  std::vector<Frame> frames_;
+  std::vector<Frame> frames_;  // the output frames, kept only when RunOptions::write_outputs
   bool proj_current_ = false, reac_current_ = false;
   std::vector<double> nodal_;  // npstr x numnp (row-major by node? see project())
   int npstr_ = 0;
@@ -1401,18 +1401,22 @@ class Host {
     } else if (n == "augm") {
       augment(c);
     } else if (n == "disp") {
-      frame();
+      if (opt_.write_outputs) frame();
     } else if (n == "reac") {
       reactions();
-      Frame& f = frame();
-      f.reac = Rall_;
-      f.has_reac = true;
+      if (opt_.write_outputs) {
+        Frame& f = frame();
+        f.reac = Rall_;
+        f.has_reac = true;
+      }
     } else if (n == "stre") {
       if (c.opt == "all") stress_print();
       project();
-      Frame& f = frame();
-      f.nodal = nodal_;
-      f.npstr = npstr_;
+      if (opt_.write_outputs) {
+        Frame& f = frame();
+        f.nodal = nodal_;
+        f.npstr = npstr_;
+      }
     }
   }
 
@@ -1601,12 +1605,14 @@ class Host {
     res_.linear_solver = lin_.used();
     res_.factor_nnz = lin_.factor_nnz();
     res_.factor_flops = lin_.factor_flops();
-    // the final state is always the last frame
-    Frame& f = frame();
-    f.reac = Rall_;
-    f.has_reac = true;
-    f.nodal = nodal_;
-    f.npstr = npstr_;
+    // the final state is always the last frame (frames only for the outputs)
+    if (opt_.write_outputs) {
+      Frame& f = frame();
+      f.reac = Rall_;
+      f.has_reac = true;
+      f.nodal = nodal_;
+      f.npstr = npstr_;
+    }
     for (auto& fr : frames_)
       for (auto& r : fr.reac) r = -r;
     if (proj_names_.empty()) proj_names_ = projection_names(npstr_);
