@@ -97,6 +97,14 @@ int pfem_t3_j2_feap(const pfem_j2_params *mp, const double xe[6], const double u
                     const double *h3, double *h2, double ctan1, int want_s, int ndf, int nst, double *s,
                     double *p);
 
+/* pfem_t3_j2_feap with p(1..nst) and, when want_s, s(nst, nst) set instead
+ * of added to, as if zeroed first (the entries of dofs beyond the T3's six
+ * zero; a zero may differ in sign): for a caller that would zero them
+ * (fehost's chunked passes).  Returns pfem_t3_j2_feap's code. */
+int pfem_t3_j2_feap_set(const pfem_j2_params *mp, const double xe[6], const double ue[6], const double *h1,
+                        const double *h3, double *h2, double ctan1, int want_s, int ndf, int nst, double *s,
+                        double *p);
+
 /* isw 8 of USER 1 in FEAP's terms: the lumped projection (eqs. 26-30) of the
  * PFEM_NPROJ Gauss-point values at t_n+1 (the history record of pfem_t3_j2,
  * sigma11 22 33 12, |Fp|, von Mises) from h1 (Fp_n, psi_n) and h3 (F_old) as

@@ -179,6 +179,23 @@ int pfem_t3_j2_feap(const pfem_j2_params* mp, const double xe[6], const double u
   return err;
 }
 
+int pfem_t3_j2_feap_set(const pfem_j2_params* mp, const double xe[6], const double ue[6], const double* h1,
+                        const double* h3, double* h2, double ctan1, int want_s, int ndf, int nst, double* s,
+                        double* p) {
+  if (ndf == 2 && nst == 6) {  // FEAP's order is the kernel's: straight into s and p
+    const int err = t3_kernel(mp, xe, ue, h3, h1, nullptr, h2, want_s ? s : nullptr, p, nullptr);
+    if (want_s && ctan1 != 1.0) {
+      const V2 c1 = splat(ctan1);
+      for (int k = 0; k < 36; k += 2) store2(s + k, c1 * load2(s + k));
+    }
+    return err;
+  }
+  for (int k = 0; k < nst; ++k) p[k] = 0.0;
+  if (want_s)
+    for (int k = 0; k < nst * nst; ++k) s[k] = 0.0;
+  return pfem_t3_j2_feap(mp, xe, ue, h1, h3, h2, ctan1, want_s, ndf, nst, s, p);
+}
+
 int pfem_t3_j2_project_feap(const pfem_j2_params* mp, const double xe[6], const double ue[6], const double* h1,
                             const double* h3, int nen, double* w, double* P) {
   double gp[PFEM_NHIST], pe[6], sg[4], q[PFEM_NPROJ], wl[3], pq[3 * PFEM_NPROJ];

@@ -15,7 +15,9 @@ namespace fehost {
 // except that of ul only ul(:,:,1), the total displacement, is set (the host's
 // chunked passes gather nothing else; a kernel that needs more must say so),
 // the element's history blocks h1 = nh1, h3 = nh3 (in) and h2 = nh2 (out),
-// ctan1 = ctan(1).  Adds to s and p; returns 0 or the element's error code.
+// ctan1 = ctan(1).  Sets s (isw 3) and p, as an element call on zeroed arrays
+// would leave them (a zero may differ in sign); returns 0 or the element's
+// error code.
 using native_elmt_fn = int (*)(const double* d, const double* ul, const double* xl, const double* h1,
                                const double* h3, double* h2, double ctan1, int isw, int ndf, int ndm, int nen,
                                double* s, double* p);

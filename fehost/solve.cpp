@@ -875,10 +875,7 @@ class Host {
         const int m = dk_.mat[e] - 1;
         if (!native_[m]) continue;
         gather_native(e, w.ul.data(), w.xl.data());
-        if (tang)
-          for (double& v : w.s) v = 0.0;
-        for (double& v : w.p) v = 0.0;
-        double* h1 = heap_.data() + hoff_[e];
+        double* h1 = heap_.data() + hoff_[e];  // the kernel sets s (isw 3) and p: no zeroing
         const int err = native_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], h1 + nh1_[m],
                                    ctan1, isw, ndf_, ndm_, nen_, w.s.data(), w.p.data());
         ++r.calls;

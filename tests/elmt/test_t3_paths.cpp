@@ -201,6 +201,31 @@ TEST(T3Paths, ResidualOnlyAndFeapFormAreTheFullElementBitForBit) {
   EXPECT_GT(unload_elastic, 500);
 }
 
+// pfem_t3_j2_feap_set (fehost's chunked passes) leaves what pfem_t3_j2_feap
+// adds to zeroed arrays, whatever they held: FEAP's T3 form (ndf 2, nst 6,
+// straight from the kernel) and a padded one (ndf 3, nst 9).
+TEST(T3Paths, FeapSetIsTheFeapFormOnZeroedArrays) {
+  std::mt19937 rng(11);
+  for (int n = 0; n < 5000; ++n) {
+    const State s = draw(rng, n);
+    for (int ndf = 2; ndf <= 3; ++ndf)
+      for (int want_s = 0; want_s < 2; ++want_s) {
+        const int nst = 3 * ndf;
+        const double ctan1 = n % 2 ? 1.0 : 0.7;
+        double h2a[6], h2b[6], Sa[81] = {}, Pa[9] = {}, Sb[81], Pb[9];
+        for (double &v : Sb) v = 7.0;
+        for (double &v : Pb) v = 7.0;
+        ASSERT_EQ(0, pfem_t3_j2_feap(&s.p, s.xl, s.ul, s.gpn + 5, s.gpn, h2a, ctan1, want_s, ndf, nst, Sa, Pa));
+        ASSERT_EQ(0, pfem_t3_j2_feap_set(&s.p, s.xl, s.ul, s.gpn + 5, s.gpn, h2b, ctan1, want_s, ndf, nst, Sb, Pb));
+        EXPECT_EQ(0, std::memcmp(h2a, h2b, sizeof h2a)) << n;
+        for (int k = 0; k < nst; ++k) EXPECT_EQ(Pa[k], Pb[k]) << n << " " << k;
+        if (want_s) {
+          for (int k = 0; k < nst * nst; ++k) EXPECT_EQ(Sa[k], Sb[k]) << n << " " << k;
+        }
+      }
+  }
+}
+
 TEST(T3Paths, ErrorsLeaveTheHistoryAndZeroTheOutputs) {
   const pfem_j2_params p = {210000.0, 0.3, 235.0, 2100.0, 1.0};
   const double xl[6] = {0, 0, 1, 0, 0, 1};
@@ -231,6 +256,10 @@ TEST(T3Paths, ErrorsLeaveTheHistoryAndZeroTheOutputs) {
     EXPECT_EQ(0, std::memcmp(h2, gpn + 5, sizeof h2));  // nh2 = nh1
     for (double v : S) EXPECT_EQ(0.5, v);
     for (double v : P) EXPECT_EQ(0.25, v);
+    EXPECT_EQ(c.code, pfem_t3_j2_feap_set(c.p, c.x, c.u, gpn + 5, gpn, h2, 1.0, 1, 2, 6, S, P));
+    EXPECT_EQ(0, std::memcmp(h2, gpn + 5, sizeof h2));
+    for (double v : S) EXPECT_EQ(0.0, v);
+    for (double v : P) EXPECT_EQ(0.0, v);
   }
 }
 
