@@ -146,6 +146,7 @@ class Host {
   std::vector<double> h3n_;                // nh3 words of every element at the last accepted state
   long nhist_base_ = -1;
   std::vector<double> proj_;               // FEAPpv nph storage: weights, components
+  std::vector<double> projn_;              // the chunks' projection, node-major
   std::vector<std::string> proj_names_;
 
   // dofs: eq_[ndf*n + i] = free equation or -1 (prescribed)
@@ -1494,21 +1495,34 @@ class Host {
   }
 
   // isw = 8: lumped projection (FEAPpv seproj), divided by the weights.
-  // proj_ holds the weights and as many components as the elements may set:
-  // a native projection's count, kMaxProj for an element through the protocol.
+  // proj_ holds the weights and, when an element projects through the
+  // protocol, kMaxProj components in FEAP's layout (component-major); the
+  // chunks add node by node into projn_ (numnp x their components: a node's
+  // values in one or two cache lines, not in 17 arrays), moved into FEAP's
+  // layout before the protocol elements add to it (the same order of terms).
   void project() {
     if (proj_current_) return;
     Timer t(res_.timing.output);
     const bool chunked = !chunk_.empty();
-    int ncomp = 0;
+    int nn = 0, np = 0;  // components of the chunks, of the protocol
     for (int m = 0; m < dk_.nummat; ++m)
-      if (pstyp_[m] > 0) ncomp = std::max(ncomp, chunked && nproj_[m] ? nat_[m].components : kMaxProj);
-    proj_.assign((size_t)numnp_ * (ncomp + 1), 0.0);
+      if (pstyp_[m] > 0) {
+        if (chunked && nproj_[m]) nn = std::max(nn, nat_[m].components);
+        else np = kMaxProj;
+      }
+    proj_.assign((size_t)numnp_ * (np + 1), 0.0);
     prstrs_.nph = feap_hr_offset(proj_.data());
     prstrs_.ner = 0;
     double* dt = proj_.data();
     double* st = proj_.data() + numnp_;
-    int nstr = chunked ? project_chunks(dt, st) : 0;
+    int nstr = 0;
+    if (chunked) {
+      projn_.assign((size_t)numnp_ * nn, 0.0);
+      nstr = project_chunks(dt, projn_.data(), nn);
+      if (np)
+        for (int n = 0; n < numnp_; ++n)
+          for (int c = 0; c < nstr; ++c) st[n + (size_t)numnp_ * c] = projn_[(size_t)nn * n + c];
+    }
     for (int e = 0; e < numel_; ++e) {
       const int m = dk_.mat[e] - 1;
       if (pstyp_[m] <= 0 || (chunked && nproj_[m])) continue;
@@ -1523,20 +1537,21 @@ class Host {
     pfemer_.ierr = 0;
     npstr_ = nstr;
     nodal_.assign((size_t)npstr_ * numnp_, 0.0);
-    for (int c = 0; c < npstr_; ++c) {
-      const double* sc = st + (size_t)numnp_ * c;
-      double* out = nodal_.data() + (size_t)numnp_ * c;
-      for (int n = 0; n < numnp_; ++n)
-        if (dt[n] > 0) out[n] = sc[n] / dt[n];
-    }
+    // component c of node n in FEAP's layout, else in projn_
+    const double* sv = np ? st : projn_.data();
+    const size_t sn = np ? 1 : (size_t)nn, sc = np ? (size_t)numnp_ : 1;
+    for (int n = 0; n < numnp_; ++n)
+      if (dt[n] > 0)
+        for (int c = 0; c < npstr_; ++c) nodal_[(size_t)numnp_ * c + n] = sv[sn * n + sc * c] / dt[n];
     proj_current_ = true;
     if (proj_names_.empty()) proj_names_ = projection_names(npstr_);
   }
 
   // The elements with a native isw 8 in the chunks of assemble_chunks (run
   // as those are, run_chunks): the sums do not depend on the number of
-  // threads.  Returns the most components an element projected.
-  int project_chunks(double* dt, double* st) {
+  // threads.  Weights into dt, component c of node n into sn[nn n + c] (FEAP's
+  // seproj, node-major).  Returns the most components an element projected.
+  int project_chunks(double* dt, double* sn, int nn) {
     const int nchunks = (int)chunk_.size() - 1;
     std::vector<int> iste_max(nchunks, 0);
     std::vector<long> calls(nchunks, 0);
@@ -1555,7 +1570,13 @@ class Host {
                   w.ps.data(), &iste);  // a failure projects its fallback state, as the protocol pass does
         ++n;
         most = std::max(most, iste);
-        feap_seproj(w.pw.data(), w.ps.data(), &dk_.ix[(size_t)nen_ * e], nen_, nen_, numnp_, iste, dt, st);
+        const int* ix = &dk_.ix[(size_t)nen_ * e];
+        for (int a = 0; a < nen_; ++a) {
+          if (ix[a] <= 0 || ix[a] > numnp_) continue;
+          dt[ix[a] - 1] += w.pw[a];
+          double* v = sn + (size_t)nn * (ix[a] - 1);
+          for (int c = 0; c < iste; ++c) v[c] += w.ps[a + nen_ * c];
+        }
       }
       iste_max[c] = most;
       calls[c] = n;
