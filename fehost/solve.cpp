@@ -100,6 +100,8 @@ class Host {
       setup_dofs();
       if (opt_.cholmod_serial >= 0) lin_.set_serial_cholmod(opt_.cholmod_serial > 0);
       lin_.set_threads(threads());
+      // the element team, for the scatter map already (setup_chunks: the passes)
+      if (threads() > 1 && numel_ >= kMinChunked) team_ = std::make_unique<Team>(threads());
       setup_pattern();
       check_elements();
       setup_chunks();
@@ -144,6 +146,7 @@ class Host {
   std::vector<double> h3n_;                // nh3 words of every element at the last accepted state
   long nhist_base_ = -1;
   std::vector<double> proj_;               // FEAPpv nph storage: weights, components
+  std::vector<double> projn_;              // the chunks' projection, node-major
   std::vector<std::string> proj_names_;
 
   // dofs: eq_[ndf*n + i] = free equation or -1 (prescribed)
@@ -183,8 +186,9 @@ class Host {
   // with the odd ones whose neighbours are done.  The other elements follow
   // through FEAP's protocol on the caller.
   static constexpr int kMaxChunks = 32, kMinChunked = 2048;
-  std::vector<native_elmt_fn> native_;  // per material
-  std::vector<native_proj_fn> nproj_;   // per material, isw 8
+  std::vector<ElementLibrary::Native> nat_;  // per material: the built-in's native forms (native_elements)
+  std::vector<native_elmt_fn> native_;  // per material, isw 3 / 6 in the chunks
+  std::vector<native_proj_fn> nproj_;   // per material, isw 8 in the chunks
   std::vector<int> chunk_;              // chunk bounds (chunks + 1); empty: no chunks
   // odd chunk c waits for the even chunks chunk_wait_[chunk_wait_off_[c] ..)
   std::vector<int> chunk_wait_off_, chunk_wait_;
@@ -219,7 +223,7 @@ class Host {
   bool line_search_ = false;
   double ls_tol_ = 0.8;
 
-  std::vector<Frame> frames_;
+  std::vector<Frame> frames_;  // the output frames, kept only when RunOptions::write_outputs
   bool proj_current_ = false, reac_current_ = false;
   std::vector<double> nodal_;  // npstr x numnp (row-major by node? see project())
   int npstr_ = 0;
@@ -332,6 +336,7 @@ class Host {
     nh1_.assign(nm, 0);
     nh3_.assign(nm, 0);
     pstyp_.assign(nm, 0);
+    nat_.assign(nm, ElementLibrary::Native{});
     pfem_set_dinput(&dinput_cb);
     u_.assign((size_t)ndf_ * numnp_, 0.0);
     un_ = du_iter_ = u_;
@@ -384,6 +389,7 @@ class Host {
       nh1_[m] = (int)hdata_.nh1;
       nh3_[m] = (int)hdata_.nh3;
       pstyp_[m] = eldata_.pstyp;
+      if (opt_.native_elements) nat_[m] = lib_.native(mt.user);
     }
     pfem_set_dinput(nullptr);
   }
@@ -406,8 +412,18 @@ class Host {
     } else {
       pfemnh_ = {0, 0};
     }
-    // isw = 14: history initialisation
+    // isw = 14: history initialisation (native: directly, else and when it
+    // cannot through FEAP's protocol)
+    const double* nodal = dk_.nhist_n > 0 ? heap_.data() + nhist_base_ : nullptr;
     for (int e = 0; e < numel_; ++e) {
+      const int m = dk_.mat[e] - 1;
+      if (opt_.native_setup && nat_[m].init) {
+        double* h1 = heap_.data() + hoff_[e];
+        if (!nat_[m].init(nodal, pfemnh_.nhnp, &dk_.ix[(size_t)nen_ * e], nen_, h1, h1 + nh1_[m], h1 + 2 * nh1_[m])) {
+          ++res_.timing.element_calls;
+          continue;
+        }
+      }
       pfemer_.ierr = 0;
       if (call(e, 14))
         throw DeckError(dk_.file + ":" + std::to_string(dk_.elem_line[e]) + ": element " + std::to_string(e + 1) +
@@ -442,7 +458,16 @@ class Host {
   }
 
   void check_elements() {
+    std::vector<double> ul((size_t)ndf_ * nen_), xl((size_t)ndm_ * nen_);
     for (int e = 0; e < numel_; ++e) {
+      const int m = dk_.mat[e] - 1;
+      if (opt_.native_setup && nat_[m].check) {  // a failure is reported through the protocol
+        gather_native(e, ul.data(), xl.data());
+        if (!nat_[m].check(d_[m].data(), xl.data(), ndm_, nen_)) {
+          ++res_.timing.element_calls;
+          continue;
+        }
+      }
       pfemer_.ierr = 0;
       if (call(e, 2))
         throw DeckError(dk_.file + ":" + std::to_string(dk_.elem_line[e]) + ": element " + std::to_string(e + 1) +
@@ -463,12 +488,10 @@ class Host {
     nproj_.assign(dk_.nummat, nullptr);
     chunk_.clear();
     if (!opt_.native_elements) return;
-    for (int m = 0; m < dk_.nummat; ++m)
-      if (dk_.mats[m].defined) {
-        const ElementLibrary::Native k = lib_.native(dk_.mats[m].user);
-        native_[m] = k.passes;
-        nproj_[m] = k.projection;
-      }
+    for (int m = 0; m < dk_.nummat; ++m) {
+      native_[m] = nat_[m].passes;
+      nproj_[m] = nat_[m].projection;
+    }
     long count = 0;
     for (int e = 0; e < numel_; ++e) count += native_[dk_.mat[e] - 1] != nullptr;
     if (count < kMinChunked) return;
@@ -514,7 +537,7 @@ class Host {
       w.pw.assign(nen_, 0.0);
       w.ps.assign((size_t)nen_ * kMaxProj, 0.0);
     }
-    if (n > 1) team_ = std::make_unique<Team>(n);
+    if (n > 1 && !team_) team_ = std::make_unique<Team>(n);
     res_.element_chunks = (int)chunk_.size() - 1;
     res_.element_threads = n;
   }
@@ -600,12 +623,17 @@ class Host {
           for (int b = 0; b < nen_; ++b)
             if (ix[b] > 0) adj[fill[ix[a] - 1]++] = ix[b] - 1;
     }
-    std::vector<int> nlen(numnp_);  // unique neighbours of node n: adj[noff[n] .. + nlen[n]]
+    // unique neighbours of node n: adj[noff[n] .. + nlen[n]], sorted; the
+    // duplicates dropped first (a mark per node), so only the few left are sorted
+    std::vector<int> nlen(numnp_), mark(numnp_, -1);
     for (int n = 0; n < numnp_; ++n) {
       int* b = adj.data() + noff[n];
-      int* e = adj.data() + noff[n + 1];
-      std::sort(b, e);
-      nlen[n] = (int)(std::unique(b, e) - b);
+      int k = 0;
+      for (int* q = b, *e = adj.data() + noff[n + 1]; q < e; ++q)
+        if (mark[*q] != n) mark[*q] = n, b[k++] = *q;
+      for (int i = 1; i < k; ++i)  // insertion sort
+        for (int j = i; j > 0 && b[j - 1] > b[j]; --j) std::swap(b[j - 1], b[j]);
+      nlen[n] = k;
     }
     // free dofs per node and the first free equation of each node
     std::vector<int> nfree(numnp_, 0), eq0(numnp_, -1);
@@ -648,43 +676,85 @@ class Host {
       }
     Ax_.assign(Ai_.size(), 0.0);
     res_.nnz = (long)Ai_.size();
-    // scatter map: the free rows of node b in a column are consecutive, so one
-    // search per (column, node) instead of per entry.  Built as nst x nst
-    // places (-1: not stored) per element, kept compact: a branch per entry
-    // on a pattern that changes from element to element costs more than the
-    // add itself.
+    // scatter map: the free rows of node b in a column are consecutive, and
+    // the columns of one node's free dofs (consecutive equations) hold the
+    // rows of its first column (then, in the upper triangle, its own later
+    // equations at the end): one search per pair of nodes, in the first
+    // column, instead of one per entry.  The loops run over
+    // k = j + ndf bn + nst cj in increasing order and store every entry,
+    // advancing by whether it is kept: no branch per entry (on a pattern that
+    // changes from element to element a branch costs more than the store).
+    const int nss = nst_ * nst_;
+    const size_t per = full_ ? nss : nst_ * (nst_ + 1) / 2;  // entries of an element of distinct nodes
     scat_off_.assign((size_t)numel_ + 1, 0);
-    scat_pos_.clear();
-    scat_k_.clear();
-    scat_pos_.reserve((size_t)numel_ * (full_ ? nst_ * nst_ : nst_ * (nst_ + 1) / 2));
-    scat_k_.reserve(scat_pos_.capacity());
-    std::vector<int> sc((size_t)nst_ * nst_);
-    for (int e = 0; e < numel_; ++e) {
-      const int* ix = &dk_.ix[(size_t)nen_ * e];
-      std::fill(sc.begin(), sc.end(), -1);
-      for (int a = 0; a < nen_; ++a) {
-        if (ix[a] <= 0) continue;
-        for (int i = 0; i < ndf_; ++i) {
-          const int c = eq_[(size_t)ndf_ * (ix[a] - 1) + i];
-          if (c < 0) continue;
-          const int cj = i + ndf_ * a;
-          const int* cb = Ai_.data() + Ap_[c];
-          const int* ce = Ai_.data() + Ap_[c + 1];
+    // in parts of consecutive elements on the team, each into its own buffer
+    // (the first into scat_pos_, scat_k_), joined in element order
+    const int nparts = team_ && numel_ >= kMinChunked ? team_->size() : 1;
+    std::vector<std::vector<int>> ppos(nparts - 1);
+    std::vector<std::vector<unsigned short>> pk(nparts - 1);
+    std::vector<size_t> pcnt(nparts, 0);
+    const auto part = [&](int t) {
+      const int e0 = (int)((long)numel_ * t / nparts), e1 = (int)((long)numel_ * (t + 1) / nparts);
+      std::vector<int>& P = t ? ppos[t - 1] : scat_pos_;
+      std::vector<unsigned short>& K = t ? pk[t - 1] : scat_k_;
+      P.resize((size_t)(e1 - e0) * per + nss);
+      K.resize(P.size());
+      std::vector<int> leq(nst_), off(nen_);  // the element's equations (-1: none); node offsets in a column
+      size_t cnt = 0;
+      for (int e = e0; e < e1; ++e) {
+        if (cnt + nss > P.size()) {  // repeated nodes: more than the triangle
+          P.resize(2 * P.size());
+          K.resize(P.size());
+        }
+        int* po = P.data();
+        unsigned short* ko = K.data();
+        const int* ix = &dk_.ix[(size_t)nen_ * e];
+        for (int a = 0; a < nen_; ++a)
+          for (int i = 0; i < ndf_; ++i) leq[i + ndf_ * a] = ix[a] > 0 ? eq_[(size_t)ndf_ * (ix[a] - 1) + i] : -1;
+        for (int a = 0; a < nen_; ++a) {
+          if (ix[a] <= 0 || !nfree[ix[a] - 1]) continue;
+          const int c0 = eq0[ix[a] - 1];
+          const int* cb = Ai_.data() + Ap_[c0];
+          const int* ce = Ai_.data() + Ap_[c0 + 1];
           for (int bn = 0; bn < nen_; ++bn) {
             const int m = ix[bn] - 1;
-            if (m < 0 || !nfree[m]) continue;
-            int pos = (int)(std::lower_bound(cb, ce, eq0[m]) - Ai_.data());
-            for (int j = 0; j < ndf_; ++j)
-              if (kept(eq_[(size_t)ndf_ * m + j], c)) sc[j + ndf_ * bn + nst_ * cj] = pos++;
+            // a node whose rows lie beyond the column keeps none of them there
+            off[bn] = m < 0 || !nfree[m] ? -1 : (int)(std::lower_bound(cb, ce, eq0[m]) - cb);
+          }
+          for (int i = 0; i < ndf_; ++i) {
+            const int cj = i + ndf_ * a, c = leq[cj];
+            if (c < 0) continue;
+            for (int bn = 0; bn < nen_; ++bn) {
+              if (off[bn] < 0) continue;
+              int pos = Ap_[c] + off[bn];
+              for (int j = 0; j < ndf_; ++j) {
+                const int keep = kept(leq[j + ndf_ * bn], c);
+                po[cnt] = pos;
+                ko[cnt] = (unsigned short)(j + ndf_ * bn + nst_ * cj);
+                cnt += keep;
+                pos += keep;
+              }
+            }
           }
         }
+        scat_off_[e + 1] = (long)cnt;  // within the part
       }
-      for (int k = 0; k < nst_ * nst_; ++k)
-        if (sc[k] >= 0) {
-          scat_pos_.push_back(sc[k]);
-          scat_k_.push_back((unsigned short)k);
-        }
-      scat_off_[e + 1] = (long)scat_pos_.size();
+      pcnt[t] = cnt;
+    };
+    if (nparts > 1)
+      team_->run(part);
+    else
+      part(0);
+    size_t total = 0;
+    for (size_t c : pcnt) total += c;
+    scat_pos_.resize(total);
+    scat_k_.resize(total);
+    for (int t = 1; t < nparts; ++t) {
+      const size_t base = scat_off_[(size_t)((long)numel_ * t / nparts)];  // the earlier parts, joined
+      std::copy(ppos[t - 1].begin(), ppos[t - 1].begin() + pcnt[t], scat_pos_.begin() + base);
+      std::copy(pk[t - 1].begin(), pk[t - 1].begin() + pcnt[t], scat_k_.begin() + base);
+      for (int e = (int)((long)numel_ * t / nparts); e < (int)((long)numel_ * (t + 1) / nparts); ++e)
+        scat_off_[e + 1] += (long)base;
     }
     lin_.set_pattern(neq_, Ap_.data(), Ai_.data(), !full_);
     R_.assign(neq_, 0.0);
@@ -806,10 +876,7 @@ class Host {
         const int m = dk_.mat[e] - 1;
         if (!native_[m]) continue;
         gather_native(e, w.ul.data(), w.xl.data());
-        if (tang)
-          for (double& v : w.s) v = 0.0;
-        for (double& v : w.p) v = 0.0;
-        double* h1 = heap_.data() + hoff_[e];
+        double* h1 = heap_.data() + hoff_[e];  // the kernel sets s (isw 3) and p: no zeroing
         const int err = native_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], h1 + nh1_[m],
                                    ctan1, isw, ndf_, ndm_, nen_, w.s.data(), w.p.data());
         ++r.calls;
@@ -1336,18 +1403,22 @@ class Host {
     } else if (n == "augm") {
       augment(c);
     } else if (n == "disp") {
-      frame();
+      if (opt_.write_outputs) frame();
     } else if (n == "reac") {
       reactions();
-      Frame& f = frame();
-      f.reac = Rall_;
-      f.has_reac = true;
+      if (opt_.write_outputs) {
+        Frame& f = frame();
+        f.reac = Rall_;
+        f.has_reac = true;
+      }
     } else if (n == "stre") {
       if (c.opt == "all") stress_print();
       project();
-      Frame& f = frame();
-      f.nodal = nodal_;
-      f.npstr = npstr_;
+      if (opt_.write_outputs) {
+        Frame& f = frame();
+        f.nodal = nodal_;
+        f.npstr = npstr_;
+      }
     }
   }
 
@@ -1428,16 +1499,34 @@ class Host {
   }
 
   // isw = 8: lumped projection (FEAPpv seproj), divided by the weights.
+  // proj_ holds the weights and, when an element projects through the
+  // protocol, kMaxProj components in FEAP's layout (component-major); the
+  // chunks add node by node into projn_ (numnp x their components: a node's
+  // values in one or two cache lines, not in 17 arrays), moved into FEAP's
+  // layout before the protocol elements add to it (the same order of terms).
   void project() {
     if (proj_current_) return;
     Timer t(res_.timing.output);
-    proj_.assign((size_t)numnp_ * (kMaxProj + 1), 0.0);
+    const bool chunked = !chunk_.empty();
+    int nn = 0, np = 0;  // components of the chunks, of the protocol
+    for (int m = 0; m < dk_.nummat; ++m)
+      if (pstyp_[m] > 0) {
+        if (chunked && nproj_[m]) nn = std::max(nn, nat_[m].components);
+        else np = kMaxProj;
+      }
+    proj_.assign((size_t)numnp_ * (np + 1), 0.0);
     prstrs_.nph = feap_hr_offset(proj_.data());
     prstrs_.ner = 0;
     double* dt = proj_.data();
     double* st = proj_.data() + numnp_;
-    const bool chunked = !chunk_.empty();
-    int nstr = chunked ? project_chunks(dt, st) : 0;
+    int nstr = 0;
+    if (chunked) {
+      projn_.assign((size_t)numnp_ * nn, 0.0);
+      nstr = project_chunks(dt, projn_.data(), nn);
+      if (np)
+        for (int n = 0; n < numnp_; ++n)
+          for (int c = 0; c < nstr; ++c) st[n + (size_t)numnp_ * c] = projn_[(size_t)nn * n + c];
+    }
     for (int e = 0; e < numel_; ++e) {
       const int m = dk_.mat[e] - 1;
       if (pstyp_[m] <= 0 || (chunked && nproj_[m])) continue;
@@ -1452,17 +1541,21 @@ class Host {
     pfemer_.ierr = 0;
     npstr_ = nstr;
     nodal_.assign((size_t)npstr_ * numnp_, 0.0);
+    // component c of node n in FEAP's layout, else in projn_
+    const double* sv = np ? st : projn_.data();
+    const size_t sn = np ? 1 : (size_t)nn, sc = np ? (size_t)numnp_ : 1;
     for (int n = 0; n < numnp_; ++n)
       if (dt[n] > 0)
-        for (int c = 0; c < npstr_; ++c) nodal_[(size_t)c * numnp_ + n] = st[n + (size_t)numnp_ * c] / dt[n];
+        for (int c = 0; c < npstr_; ++c) nodal_[(size_t)numnp_ * c + n] = sv[sn * n + sc * c] / dt[n];
     proj_current_ = true;
     if (proj_names_.empty()) proj_names_ = projection_names(npstr_);
   }
 
   // The elements with a native isw 8 in the chunks of assemble_chunks (run
   // as those are, run_chunks): the sums do not depend on the number of
-  // threads.  Returns the most components an element projected.
-  int project_chunks(double* dt, double* st) {
+  // threads.  Weights into dt, component c of node n into sn[nn n + c] (FEAP's
+  // seproj, node-major).  Returns the most components an element projected.
+  int project_chunks(double* dt, double* sn, int nn) {
     const int nchunks = (int)chunk_.size() - 1;
     std::vector<int> iste_max(nchunks, 0);
     std::vector<long> calls(nchunks, 0);
@@ -1474,14 +1567,20 @@ class Host {
         if (pstyp_[m] <= 0 || !nproj_[m]) continue;
         gather_native(e, w.ul.data(), w.xl.data());
         std::fill(w.pw.begin(), w.pw.end(), 0.0);
-        std::fill(w.ps.begin(), w.ps.end(), 0.0);
+        std::fill(w.ps.begin(), w.ps.begin() + (size_t)nen_ * nat_[m].components, 0.0);  // what it sets
         double* h1 = heap_.data() + hoff_[e];
         int iste = 0;
         nproj_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], ndf_, ndm_, nen_, w.pw.data(),
                   w.ps.data(), &iste);  // a failure projects its fallback state, as the protocol pass does
         ++n;
         most = std::max(most, iste);
-        feap_seproj(w.pw.data(), w.ps.data(), &dk_.ix[(size_t)nen_ * e], nen_, nen_, numnp_, iste, dt, st);
+        const int* ix = &dk_.ix[(size_t)nen_ * e];
+        for (int a = 0; a < nen_; ++a) {
+          if (ix[a] <= 0 || ix[a] > numnp_) continue;
+          dt[ix[a] - 1] += w.pw[a];
+          double* v = sn + (size_t)nn * (ix[a] - 1);
+          for (int c = 0; c < iste; ++c) v[c] += w.ps[a + nen_ * c];
+        }
       }
       iste_max[c] = most;
       calls[c] = n;
@@ -1528,12 +1627,14 @@ class Host {
     res_.linear_solver = lin_.used();
     res_.factor_nnz = lin_.factor_nnz();
     res_.factor_flops = lin_.factor_flops();
-    // the final state is always the last frame
-    Frame& f = frame();
-    f.reac = Rall_;
-    f.has_reac = true;
-    f.nodal = nodal_;
-    f.npstr = npstr_;
+    // the final state is always the last frame (frames only for the outputs)
+    if (opt_.write_outputs) {
+      Frame& f = frame();
+      f.reac = Rall_;
+      f.has_reac = true;
+      f.nodal = nodal_;
+      f.npstr = npstr_;
+    }
     for (auto& fr : frames_)
       for (auto& r : fr.reac) r = -r;
     if (proj_names_.empty()) proj_names_ = projection_names(npstr_);
