@@ -11,7 +11,9 @@ BUILD    ?= build
 CXX      ?= g++
 FC       := gfortran
 PYTHON   ?= /usr/bin/python3
-OPT      ?= -O2
+# -O3: the element passes 10-20 % faster than -O2, results bit-identical (no
+# -ffast-math, no FMA without -march); 20k cutting step 0.34-0.37 -> 0.33-0.34 s
+OPT      ?= -O3
 CXXFLAGS ?= $(OPT) -g -std=c++17 -Wall -Wextra -Wno-deprecated-copy -fPIC
 CPPFLAGS += -I. -I/usr/include/eigen3 -I/usr/include/suitesparse -MMD -MP
 FFLAGS   ?= $(OPT) -g -Wall -fPIC -Ielmt/feap_include
