@@ -115,7 +115,7 @@ std::vector<double> interpolate_linear(const std::vector<Point>& P, const std::v
   };
 
   for (size_t m = 0; m < Q.size(); ++m) {
-    double l[3], best_l[3] = {1, 0, 0}, best_min = -INFINITY;
+    double l[3] = {1, 0, 0}, best_l[3] = {1, 0, 0}, best_min = -INFINITY;
     size_t best_k = 0;
     const size_t cell = (size_t)cy(Q[m].y) * gx + cx(Q[m].x);
     for (int s = start[cell]; s < start[cell + 1] && best_min < 0; ++s) {
