@@ -186,9 +186,9 @@ class Host {
   // with the odd ones whose neighbours are done.  The other elements follow
   // through FEAP's protocol on the caller.
   static constexpr int kMaxChunks = 32, kMinChunked = 2048;
-  std::vector<ElementLibrary::Native> nat_;  // per material: the built-in's native forms (native_elements)
-  std::vector<native_elmt_fn> native_;  // per material, isw 3 / 6 in the chunks
-  std::vector<native_proj_fn> nproj_;   // per material, isw 8 in the chunks
+  // per material: the built-in's native forms (native_elements; else none),
+  // .passes (isw 3 / 6) and .projection (isw 8) run in the chunks
+  std::vector<ElementLibrary::Native> nat_;
   std::vector<int> chunk_;              // chunk bounds (chunks + 1); empty: no chunks
   // odd chunk c waits for the even chunks chunk_wait_[chunk_wait_off_[c] ..)
   std::vector<int> chunk_wait_off_, chunk_wait_;
@@ -484,16 +484,9 @@ class Host {
   }
 
   void setup_chunks() {
-    native_.assign(dk_.nummat, nullptr);
-    nproj_.assign(dk_.nummat, nullptr);
     chunk_.clear();
-    if (!opt_.native_elements) return;
-    for (int m = 0; m < dk_.nummat; ++m) {
-      native_[m] = nat_[m].passes;
-      nproj_[m] = nat_[m].projection;
-    }
     long count = 0;
-    for (int e = 0; e < numel_; ++e) count += native_[dk_.mat[e] - 1] != nullptr;
+    for (int e = 0; e < numel_; ++e) count += nat_[dk_.mat[e] - 1].passes != nullptr;
     if (count < kMinChunked) return;
     // as many chunks as keep each parity's node ranges apart (32, 16 or 8):
     // more chunks balance the threads' work (plastic elements cost more)
@@ -502,7 +495,7 @@ class Host {
       for (int c = 0; c <= k; ++c) bound[c] = (int)((long)numel_ * c / k);
       for (int c = 0; c < k; ++c)
         for (int e = bound[c]; e < bound[c + 1]; ++e) {
-          if (!native_[dk_.mat[e] - 1]) continue;
+          if (!nat_[dk_.mat[e] - 1].passes) continue;
           for (int a = 0; a < nen_; ++a) {
             const int n = dk_.ix[(size_t)nen_ * e + a] - 1;
             if (n < 0) continue;
@@ -550,7 +543,7 @@ class Host {
     for (int phase = 0; phase < 2; ++phase)
       for (int c = phase; c < nchunks; c += 2)
         for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
-          if (!native_[dk_.mat[e] - 1]) continue;
+          if (!nat_[dk_.mat[e] - 1].passes) continue;
           for (int a = 0; a < nen_; ++a) {
             const int n = dk_.ix[(size_t)nen_ * e + a] - 1;
             if (n >= 0 && owner[n] < 0) owner[n] = c;
@@ -807,7 +800,7 @@ class Host {
     }
     std::vector<double> duc(nst_);
     for (int e = 0; e < numel_; ++e) {
-      if (chunked && native_[dk_.mat[e] - 1]) continue;
+      if (chunked && nat_[dk_.mat[e] - 1].passes) continue;
       const int ierr = call(e, isw);
       if (ierr) {
         fail_el_ = pfemer_.ierel;
@@ -874,11 +867,11 @@ class Host {
       if (tang) zero_columns(&chunk_zero_[2 * chunk_zero_off_[c]], chunk_zero_off_[c + 1] - chunk_zero_off_[c]);
       for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
         const int m = dk_.mat[e] - 1;
-        if (!native_[m]) continue;
+        if (!nat_[m].passes) continue;
         gather_native(e, w.ul.data(), w.xl.data());
         double* h1 = heap_.data() + hoff_[e];  // the kernel sets s (isw 3) and p: no zeroing
-        const int err = native_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], h1 + nh1_[m],
-                                   ctan1, isw, ndf_, ndm_, nen_, w.s.data(), w.p.data());
+        const int err = nat_[m].passes(d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m],
+                                       h1 + nh1_[m], ctan1, isw, ndf_, ndm_, nen_, w.s.data(), w.p.data());
         ++r.calls;
         if (!err && !add_element(e, w.s.data(), w.p.data(), tang, bc_correction, r.fs, r.sym, w.duc.data())) continue;
         if (!r.fail_el) r.fail_el = e + 1, r.fail_code = err ? err : -1;
@@ -1511,7 +1504,7 @@ class Host {
     int nn = 0, np = 0;  // components of the chunks, of the protocol
     for (int m = 0; m < dk_.nummat; ++m)
       if (pstyp_[m] > 0) {
-        if (chunked && nproj_[m]) nn = std::max(nn, nat_[m].components);
+        if (chunked && nat_[m].projection) nn = std::max(nn, nat_[m].components);
         else np = kMaxProj;
       }
     proj_.assign((size_t)numnp_ * (np + 1), 0.0);
@@ -1529,7 +1522,7 @@ class Host {
     }
     for (int e = 0; e < numel_; ++e) {
       const int m = dk_.mat[e] - 1;
-      if (pstyp_[m] <= 0 || (chunked && nproj_[m])) continue;
+      if (pstyp_[m] <= 0 || (chunked && nat_[m].projection)) continue;
       pfemer_.ierr = 0;
       strnum_.iste = 0;
       call(e, 8);
@@ -1564,14 +1557,15 @@ class Host {
       long n = 0;
       for (int e = chunk_[c]; e < chunk_[c + 1]; ++e) {
         const int m = dk_.mat[e] - 1;
-        if (pstyp_[m] <= 0 || !nproj_[m]) continue;
+        if (pstyp_[m] <= 0 || !nat_[m].projection) continue;
         gather_native(e, w.ul.data(), w.xl.data());
         std::fill(w.pw.begin(), w.pw.end(), 0.0);
         std::fill(w.ps.begin(), w.ps.begin() + (size_t)nen_ * nat_[m].components, 0.0);  // what it sets
         double* h1 = heap_.data() + hoff_[e];
         int iste = 0;
-        nproj_[m](d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], ndf_, ndm_, nen_, w.pw.data(),
-                  w.ps.data(), &iste);  // a failure projects its fallback state, as the protocol pass does
+        // a failure projects its fallback state, as the protocol pass does
+        nat_[m].projection(d_[m].data(), w.ul.data(), w.xl.data(), h1, h1 + 2 * nh1_[m], ndf_, ndm_, nen_,
+                           w.pw.data(), w.ps.data(), &iste);
         ++n;
         most = std::max(most, iste);
         const int* ix = &dk_.ix[(size_t)nen_ * e];
