@@ -1396,22 +1396,14 @@ class Host {
     } else if (n == "augm") {
       augment(c);
     } else if (n == "disp") {
-      if (opt_.write_outputs) frame();
+      keep_frame(false, false);
     } else if (n == "reac") {
       reactions();
-      if (opt_.write_outputs) {
-        Frame& f = frame();
-        f.reac = Rall_;
-        f.has_reac = true;
-      }
+      keep_frame(true, false);
     } else if (n == "stre") {
       if (c.opt == "all") stress_print();
       project();
-      if (opt_.write_outputs) {
-        Frame& f = frame();
-        f.nodal = nodal_;
-        f.npstr = npstr_;
-      }
+      keep_frame(false, true);
     }
   }
 
@@ -1462,6 +1454,14 @@ class Host {
     }
   }
 
+  // The current state as an output frame, with the reactions and / or the
+  // projected values; frames are kept only for the outputs (write_outputs).
+  void keep_frame(bool reac, bool nodal) {
+    if (!opt_.write_outputs) return;
+    Frame& f = frame();
+    if (reac) f.reac = Rall_, f.has_reac = true;
+    if (nodal) f.nodal = nodal_, f.npstr = npstr_;
+  }
   Frame& frame() {
     if (frames_.empty() || frames_.back().time != ttim_ || frames_.back().u != u_) {
       Frame f;
@@ -1621,14 +1621,7 @@ class Host {
     res_.linear_solver = lin_.used();
     res_.factor_nnz = lin_.factor_nnz();
     res_.factor_flops = lin_.factor_flops();
-    // the final state is always the last frame (frames only for the outputs)
-    if (opt_.write_outputs) {
-      Frame& f = frame();
-      f.reac = Rall_;
-      f.has_reac = true;
-      f.nodal = nodal_;
-      f.npstr = npstr_;
-    }
+    keep_frame(true, true);  // the final state is always the last frame
     for (auto& fr : frames_)
       for (auto& r : fr.reac) r = -r;
     if (proj_names_.empty()) proj_names_ = projection_names(npstr_);
