@@ -217,6 +217,38 @@ cholmod_dense dense_view(double* x, int n) {
   B.dtype = CHOLMOD_DOUBLE;
   return B;
 }
+
+// Entries to buckets by new row (the larger index), then in bucket order
+// into their new columns: the rows of each column arrive sorted.
+void lower_permuted(int n, const int* Ap, const int* Ai, const std::vector<int>& perm, std::vector<int>& p,
+                    std::vector<int>& i, std::vector<int>& src) {
+  std::vector<int> ip(n), rp(n + 1, 0);
+  p.assign(n + 1, 0);
+  for (int k = 0; k < n; ++k) ip[perm[k]] = k;
+  for (int c = 0; c < n; ++c)
+    for (int k = Ap[c]; k < Ap[c + 1]; ++k)
+      if (Ai[k] <= c) {
+        const int a = ip[Ai[k]], b = ip[c];
+        ++rp[std::max(a, b) + 1], ++p[std::min(a, b) + 1];
+      }
+  for (int r = 0; r < n; ++r) rp[r + 1] += rp[r], p[r + 1] += p[r];
+  const size_t nz = p[n];
+  std::vector<int> rc(nz), rs(nz), next(rp.begin(), rp.end() - 1);
+  for (int c = 0; c < n; ++c)
+    for (int k = Ap[c]; k < Ap[c + 1]; ++k)
+      if (Ai[k] <= c) {
+        const int a = ip[Ai[k]], b = ip[c], t = next[std::max(a, b)]++;
+        rc[t] = std::min(a, b), rs[t] = k;
+      }
+  i.assign(nz, 0);
+  src.assign(nz, 0);
+  next.assign(p.begin(), p.end() - 1);
+  for (int r = 0; r < n; ++r)
+    for (int t = rp[r]; t < rp[r + 1]; ++t) {
+      const int d = next[rc[t]]++;
+      i[d] = r, src[d] = rs[t];
+    }
+}
 }  // namespace detail
 
 long LinearSolver::plain_regions() { return g_plain_regions.load(); }
@@ -283,40 +315,6 @@ void LinearSolver::set_pattern(int n, const int* Ap, const int* Ai, bool upper_o
   m_->Ai = Ai;
   m_->chol_ok = true;
   m_->use_chol = false;
-}
-
-// The lower triangle of P K P' (position k holds dof perm[k]) from K's upper
-// triangle (rows <= column read), rows sorted: entries to buckets by new row
-// (the larger index), then in bucket order into their new columns; entry t
-// from Ap's entry src[t].
-static void lower_permuted(int n, const int* Ap, const int* Ai, const std::vector<int>& perm, std::vector<int>& p,
-                           std::vector<int>& i, std::vector<int>& src) {
-  std::vector<int> ip(n), rp(n + 1, 0);
-  p.assign(n + 1, 0);
-  for (int k = 0; k < n; ++k) ip[perm[k]] = k;
-  for (int c = 0; c < n; ++c)
-    for (int k = Ap[c]; k < Ap[c + 1]; ++k)
-      if (Ai[k] <= c) {
-        const int a = ip[Ai[k]], b = ip[c];
-        ++rp[std::max(a, b) + 1], ++p[std::min(a, b) + 1];
-      }
-  for (int r = 0; r < n; ++r) rp[r + 1] += rp[r], p[r + 1] += p[r];
-  const size_t nz = p[n];
-  std::vector<int> rc(nz), rs(nz), next(rp.begin(), rp.end() - 1);
-  for (int c = 0; c < n; ++c)
-    for (int k = Ap[c]; k < Ap[c + 1]; ++k)
-      if (Ai[k] <= c) {
-        const int a = ip[Ai[k]], b = ip[c], t = next[std::max(a, b)]++;
-        rc[t] = std::min(a, b), rs[t] = k;
-      }
-  i.assign(nz, 0);
-  src.assign(nz, 0);
-  next.assign(p.begin(), p.end() - 1);
-  for (int r = 0; r < n; ++r)
-    for (int t = rp[r]; t < rp[r + 1]; ++t) {
-      const int d = next[rc[t]]++;
-      i[d] = r, src[d] = rs[t];
-    }
 }
 
 // Both triangles of the upper-only pattern, rows sorted, for UMFPACK.
@@ -424,7 +422,7 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
       s.L = L0;
       lnz_ = s.cc.lnz;
       flops_ = s.cc.fl;
-      lower_permuted(s.n, s.Ap, s.Ai, s.perm, s.lp, s.li, s.lsrc);
+      detail::lower_permuted(s.n, s.Ap, s.Ai, s.perm, s.lp, s.li, s.lsrc);
       s.lx.assign(s.lsrc.size(), 0.0);
       s.pb.assign(s.n, 0.0);
       s.LA = detail::csc_view(s.n, s.lp.data(), s.li.data(), s.lx.data());

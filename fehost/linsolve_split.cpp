@@ -405,31 +405,10 @@ struct SplitCholesky::Part {
     // CHOLMOD's supernodal factorisation reads it as it is (an upper
     // triangle or a permutation costs a transpose in every factorisation)
     {
-      // entries to buckets by new row (the larger index), then in bucket
-      // order to their new columns: rows arrive sorted
-      const size_t nz = i.size();
-      std::vector<int> ip(m), rp(m + 1, 0), cp(m + 1, 0), rc(nz), rs(nz);
-      for (int k = 0; k < m; ++k) ip[perm[k]] = k;
-      for (int c = 0; c < m; ++c)
-        for (int k = p[c]; k < p[c + 1]; ++k) {
-          const int a = ip[i[k]], b = ip[c];
-          ++rp[std::max(a, b) + 1], ++cp[std::min(a, b) + 1];
-        }
-      for (int r = 0; r < m; ++r) rp[r + 1] += rp[r], cp[r + 1] += cp[r];
-      for (int c = 0; c < m; ++c)
-        for (int k = p[c]; k < p[c + 1]; ++k) {
-          const int a = ip[i[k]], b = ip[c], t = rp[std::max(a, b)]++;
-          rc[t] = std::min(a, b), rs[t] = src[k];
-        }
-      for (int r = m; r > 0; --r) rp[r] = rp[r - 1];  // back to the bucket starts
-      rp[0] = 0;
-      std::vector<int> next(cp.begin(), cp.end() - 1);
-      for (int r = 0; r < m; ++r)
-        for (int t = rp[r]; t < rp[r + 1]; ++t) {
-          const int d = next[rc[t]]++;
-          i[d] = r, src[d] = rs[t];
-        }
-      p.swap(cp);
+      std::vector<int> lp, li, lsrc;
+      lower_permuted(m, p.data(), i.data(), perm, lp, li, lsrc);
+      for (int& t : lsrc) t = src[t];  // to K's entries
+      p.swap(lp), i.swap(li), src.swap(lsrc);
       A.p = p.data();
       A.i = i.data();
       A.stype = -1;

@@ -27,6 +27,11 @@ void start_cholmod(cholmod_common& cc);
 // triangle; x null: the pattern only.  And of a vector of n.
 cholmod_sparse csc_view(int n, int* p, int* i, double* x);
 cholmod_dense dense_view(double* x, int n);
+// The lower triangle of P K P' (position k holds dof perm[k]) from the
+// entries with row <= column of an n x n CSC K, rows sorted; entry t of it
+// is K's entry src[t].
+void lower_permuted(int n, const int* Ap, const int* Ai, const std::vector<int>& perm, std::vector<int>& p,
+                    std::vector<int>& i, std::vector<int>& src);
 
 // While alive, the calling thread's CHOLMOD OpenMP regions run as plain calls
 // (linsolve.cpp, GOMP_parallel).
