@@ -2,7 +2,8 @@
 !     T3, finite-strain J2 plasticity (Sabel et al. 2017, eqs. 13-30).
 !     Copy into FEAPpv's user/ folder and link the C++ core
 !     (libpfem_elmt, see elmt/README.md).  The element mathematics is
-!     the C ABI of elmt/pfem_elmt.h (isw 3 / 6: pfem_t3_j2_feap, isw 8:
+!     the C ABI of elmt/pfem_elmt.h (isw 2: pfem_t3_area, isw 14:
+!     pfem_t3_init_history, isw 3 / 6: pfem_t3_j2_feap, isw 8:
 !     pfem_t3_j2_project_feap); this shim only moves data in FEAP's
 !     protocol.
 !
@@ -64,12 +65,19 @@
           integer(c_int), value         :: want_s, ndf, nst
         end function pfem_t3_j2_feap
 
-        subroutine pfem_t3_gp_history(nodal,gp)
-     &      bind(C, name='pfem_t3_gp_history')
-          import :: c_double
+        subroutine pfem_t3_init_history(have,nodal,h1,h2,h3)
+     &      bind(C, name='pfem_t3_init_history')
+          import :: c_int, c_double
+          integer(c_int), value       :: have
           real(c_double), intent(in)  :: nodal(33)
-          real(c_double), intent(out) :: gp(11)
-        end subroutine pfem_t3_gp_history
+          real(c_double), intent(out) :: h1(6), h2(6), h3(5)
+        end subroutine pfem_t3_init_history
+
+        real(c_double) function pfem_t3_area(xe)
+     &      bind(C, name='pfem_t3_area')
+          import :: c_double
+          real(c_double), intent(in) :: xe(6)
+        end function pfem_t3_area
 
         integer(c_int) function pfem_t3_j2_project_feap(mp,xe,ue,h1,
      &      h3,nen,w,pq) bind(C, name='pfem_t3_j2_project_feap')
@@ -92,7 +100,7 @@
 
       logical       dinput, errc
       external      dinput
-      integer       a, i, ierc
+      integer       a, i, ierc, have
       integer*8     kk
       real (kind=8) td(5), xe(6), ue(6), gpn(11), gp(11), pe(6)
       real (kind=8) nodal(33), area
@@ -147,8 +155,7 @@
       elseif(isw.eq.2) then
 
 !       Reference area of the element (counter-clockwise: positive)
-        area = 0.5d0*((xe(3)-xe(1))*(xe(6)-xe(2))
-     &              - (xe(4)-xe(2))*(xe(5)-xe(1)))
+        area = pfem_t3_area(xe)
         if(.not.(area.gt.0.0d0)) then
           write(iow,3002) n_el, area
           if(ior.lt.0) write(*,3002) n_el, area
@@ -157,33 +164,19 @@
 
       elseif(isw.eq.14) then
 
-!       Nodal history -> Gauss point, eqs. (14), (15)
-        do a = 1,3
-          if(nhnp.ge.nhist) then
+!       Nodal history -> Gauss point, eqs. (14), (15); without nodal
+!       records the virgin state (elmt/t3.cpp, pfem_t3_init_history)
+        have = 0
+        if(nhnp.ge.nhist) then
+          have = 1
+          do a = 1,3
             kk = nhoff + nhnp*(ix(a)-1)
             do i = 1,nhist
               nodal(nhist*(a-1)+i) = hr(kk+i)
             end do
-          else
-            do i = 1,nhist
-              nodal(nhist*(a-1)+i) = 0.0d0
-            end do
-            nodal(nhist*(a-1)+1)  = 1.0d0
-            nodal(nhist*(a-1)+4)  = 1.0d0
-            nodal(nhist*(a-1)+5)  = 1.0d0
-            nodal(nhist*(a-1)+6)  = 1.0d0
-            nodal(nhist*(a-1)+9)  = 1.0d0
-            nodal(nhist*(a-1)+10) = 1.0d0
-          endif
-        end do
-        call pfem_t3_gp_history(nodal,gp)
-        do i = 0,5
-          hr(nh1+i) = gp(6+i)
-          hr(nh2+i) = gp(6+i)
-        end do
-        do i = 0,4
-          hr(nh3+i) = gp(1+i)
-        end do
+          end do
+        endif
+        call pfem_t3_init_history(have,nodal,hr(nh1),hr(nh2),hr(nh3))
 
       elseif(isw.eq.3 .or. isw.eq.6) then
 

@@ -69,6 +69,16 @@ int pfem_j2_update(const pfem_j2_params *mp, const double F[9], const double Fp_
  * gp = sum_I N_I(r_gp, s_gp) nodal[I]; one point at r = s = 1/3. */
 void pfem_t3_gp_history(const double nodal[3 * PFEM_NHIST], double gp[PFEM_NHIST]);
 
+/* Signed area of the T3 with corners (xe[2a], xe[2a+1]): positive when
+ * counter-clockwise (USER 1's isw 2 check, the weights of eq. 30). */
+double pfem_t3_area(const double xe[6]);
+
+/* USER 1's isw 14: the Gauss-point history (eqs. 14, 15) from the element's
+ * three nodal records (have != 0) or the virgin state F = Fp = 1, psi = 0
+ * (have == 0; nodal is not read): h1 = h2 = (Fp_n, psi_n), h3 = F_old. */
+void pfem_t3_init_history(int have, const double nodal[3 * PFEM_NHIST], double h1[6], double h2[6],
+                          double h3[5]);
+
 /* T3 plane-strain element, updated Lagrangian on the particle positions.
  *  xl   nodal coordinates at the start of the PFEM step, xl[i + 2*a]   (in, 6)
  *  ul   total displacement in this PFEM step, ul[i + 2*a]              (in, 6)

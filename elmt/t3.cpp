@@ -154,6 +154,23 @@ void pfem_t3_gp_history(const double nodal[3 * PFEM_NHIST], double gp[PFEM_NHIST
     gp[c] = (nodal[c] + nodal[c + PFEM_NHIST] + nodal[c + 2 * PFEM_NHIST]) / 3.0;
 }
 
+double pfem_t3_area(const double xe[6]) {
+  return 0.5 * ((xe[2] - xe[0]) * (xe[5] - xe[1]) - (xe[3] - xe[1]) * (xe[4] - xe[0]));
+}
+
+void pfem_t3_init_history(int have, const double nodal[3 * PFEM_NHIST], double h1[6], double h2[6],
+                          double h3[5]) {
+  double rec[3 * PFEM_NHIST], gp[PFEM_NHIST];
+  for (int a = 0; a < 3; ++a) {
+    double* r = rec + PFEM_NHIST * a;
+    for (int i = 0; i < PFEM_NHIST; ++i) r[i] = have ? nodal[PFEM_NHIST * a + i] : 0.0;
+    if (!have) r[0] = r[3] = r[4] = r[5] = r[8] = r[9] = 1.0;  // F = Fp = 1
+  }
+  pfem_t3_gp_history(rec, gp);
+  for (int i = 0; i < 6; ++i) h1[i] = h2[i] = gp[5 + i];
+  for (int i = 0; i < 5; ++i) h3[i] = gp[i];
+}
+
 int pfem_t3_j2(const pfem_j2_params* mp, const double xl[6], const double ul[6],
                const double gp_n[PFEM_NHIST], double gp[PFEM_NHIST], double s[36],
                double p[6], double sig[4]) {
@@ -222,7 +239,7 @@ void pfem_t3_project(const double xl[6], const double ul[6], int nq, const doubl
                      double w[3], double P[]) {
   double x[6];
   for (int i = 0; i < 6; ++i) x[i] = xl[i] + ul[i];
-  double area = 0.5 * ((x[2] - x[0]) * (x[5] - x[1]) - (x[3] - x[1]) * (x[4] - x[0]));
+  double area = pfem_t3_area(x);
   if (!(area > 0.0) || !std::isfinite(area)) area = 0.0;
   const double wa = area / 3.0;
   for (int a = 0; a < 3; ++a) {

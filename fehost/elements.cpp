@@ -45,30 +45,23 @@ int project01(const double* d, const double* ul, const double* xl, const double*
   *iste = PFEM_NPROJ;
   return pfem_t3_j2_project_feap(reinterpret_cast<const pfem_j2_params*>(d), xe, ue, h1, h3, nen, p, s);
 }
-// USER 1's isw 2 (elmt01.f): the reference area, in its order of operations.
+// USER 1's isw 2 (elmt01.f): the reference area.
 int check01(const double*, const double* xl, int ndm, int) {
-  const double x1 = xl[0], y1 = xl[1], x2 = xl[ndm], y2 = xl[ndm + 1], x3 = xl[2 * ndm], y3 = xl[2 * ndm + 1];
-  const double area = 0.5 * ((x2 - x1) * (y3 - y1) - (y2 - y1) * (x3 - x1));
-  return area > 0.0 ? 0 : PFEM_EINVERTED;
+  double xe[6];
+  for (int a = 0; a < 3; ++a) xe[2 * a] = xl[ndm * a], xe[2 * a + 1] = xl[ndm * a + 1];
+  return pfem_t3_area(xe) > 0.0 ? 0 : PFEM_EINVERTED;
 }
-// USER 1's isw 14 (elmt01.f): nodal records (or the virgin state) -> the Gauss
-// point (pfem_t3_gp_history) -> nh1 = nh2 = (Fp, psi), nh3 = F_old.
+// USER 1's isw 14 (elmt01.f): its nodal records (or the virgin state) to
+// pfem_t3_init_history.
 int init01(const double* nodal, long nhnp, const int* ix, int, double* h1, double* h2, double* h3) {
-  double rec[3 * PFEM_NHIST], gp[PFEM_NHIST];
-  for (int a = 0; a < 3; ++a) {
-    double* r = rec + PFEM_NHIST * a;
-    if (nhnp >= PFEM_NHIST) {
-      if (ix[a] <= 0) return 1;  // the shim would read outside the records
-      const double* q = nodal + nhnp * (ix[a] - 1);
-      for (int i = 0; i < PFEM_NHIST; ++i) r[i] = q[i];
-    } else {
-      for (int i = 0; i < PFEM_NHIST; ++i) r[i] = 0.0;
-      r[0] = r[3] = r[4] = r[5] = r[8] = r[9] = 1.0;
-    }
+  const bool have = nhnp >= PFEM_NHIST;
+  double rec[3 * PFEM_NHIST];
+  for (int a = 0; a < 3 && have; ++a) {
+    if (ix[a] <= 0) return 1;  // the shim would read outside the records
+    const double* q = nodal + nhnp * (ix[a] - 1);
+    for (int i = 0; i < PFEM_NHIST; ++i) rec[PFEM_NHIST * a + i] = q[i];
   }
-  pfem_t3_gp_history(rec, gp);
-  for (int i = 0; i < 6; ++i) h1[i] = h2[i] = gp[5 + i];
-  for (int i = 0; i < 5; ++i) h3[i] = gp[i];
+  pfem_t3_init_history(have, rec, h1, h2, h3);
   return 0;
 }
 #endif
