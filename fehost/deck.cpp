@@ -149,7 +149,7 @@ bool is_alpha_record(const Record& r) {
 std::string cmd4(const Record& r) { return lower(r.f[0].substr(0, 4)); }
 
 const char* kMeshCommands =
-    "COORdinates, ELEMents, MATErial, BOUNdary, DISPlacement, FORCe, NHIStory or END";
+    "COORdinates, ELEMents, MATErial, BOUNdary, DISPlacement, FORCe, NHIStory, PREDictor or END";
 const char* kBatchCommands =
     "PROP, DT, LOOP, NEXT, TIME, TANG, FORM, AUGM, DISP, STRE, REAC, TOL, LINE or END";
 
@@ -476,6 +476,9 @@ class Parser {
         genvec("FORCe", dk_.ndf, dk_.f0, nullptr, nullptr);
       } else if (c == "nhis") {
         nhistory();
+      } else if (c == "pred") {
+        if (dk_.pred.empty()) dk_.pred.assign((size_t)dk_.ndf * dk_.numnp, 0.0);
+        genvec("PREDictor", dk_.ndf, dk_.pred, nullptr, nullptr);
       } else if (c == "end") {
         check_mesh(r.line);
         return;

@@ -69,6 +69,7 @@ struct Deck {
   std::vector<Material> mats;   // nummat
   std::vector<int> id;          // ndf * numnp, nonzero = prescribed
   std::vector<double> d0, f0;   // ndf * numnp, DISPlacement and FORCe values
+  std::vector<double> pred;     // PREDictor: ndf * numnp, rates of the free dofs (empty if absent)
   std::vector<BoundaryGroup> groups;
   std::vector<double> nhist;    // NHIStory: nhist_n * numnp (empty if absent)
   int nhist_n = 0;

@@ -94,7 +94,7 @@ void validate(const Deck& d) {
   if (d.x.size() != (size_t)d.ndm * np || d.has_x.size() != np || d.ix.size() != (size_t)d.nen * d.numel ||
       d.mat.size() != (size_t)d.numel || d.id.size() != ndf * np || d.d0.size() != ndf * np ||
       d.f0.size() != ndf * np || d.mats.size() != (size_t)d.nummat ||
-      (d.nhist_n > 0 && d.nhist.size() != (size_t)d.nhist_n * np))
+      (d.nhist_n > 0 && d.nhist.size() != (size_t)d.nhist_n * np) || (!d.pred.empty() && d.pred.size() != ndf * np))
     fail("array sizes do not match the control record (numnp, numel, nummat, ndm, ndf, nen)");
   for (const auto& m : d.mats) {
     if (!m.defined) continue;
@@ -286,7 +286,9 @@ void emit(const Deck& d, S& o, Deck* L) {
     }
     o.nl();
   }
-  auto values = [&](const char* cmd, const std::vector<double>& v) {
+  // always: the block's command even when no value is written (PREDictor
+  // present with rates 0 is not the same as no PREDictor)
+  auto values = [&](const char* cmd, const std::vector<double>& v, bool always = false) {
     long cnt = 0;
     for (long n = 0; n < np; ++n)
       for (long i = 0; i < ndf; ++i)
@@ -294,7 +296,7 @@ void emit(const Deck& d, S& o, Deck* L) {
           ++cnt;
           break;
         }
-    if (cnt == 0) return;
+    if (cnt == 0 && !always) return;
     o.put(cmd);
     o.nl();
     if (S::kText) {
@@ -315,6 +317,7 @@ void emit(const Deck& d, S& o, Deck* L) {
   };
   values("DISPlacement", d.d0);
   values("FORCe", d.f0);
+  if (!d.pred.empty()) values("PREDictor", d.pred, true);
   if (d.nhist_n > 0) {
     const long nv = d.nhist_n;
     o.put("NHIStory");
@@ -463,6 +466,7 @@ std::string deck_difference(const Deck& a, const Deck& b, bool lines) {
   d.ints("BOUNdary id", a.id, b.id);
   d.nums("DISPlacement", a.d0, b.d0);
   d.nums("FORCe", a.f0, b.f0);
+  d.nums("PREDictor", a.pred, b.pred);
   d.vec("BOUNdary group", a.groups, b.groups, [&](const std::string& w, const BoundaryGroup& x, const BoundaryGroup& y) {
     if (lines) d.eq(w + " name", x.name, y.name);
     d.line(w, x.line, y.line);

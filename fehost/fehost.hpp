@@ -95,6 +95,7 @@ struct RunResult {
   std::vector<int> newton_iterations;  // per converged load step (sub-steps included)
   std::vector<StepRecord> steps;       // per converged load step, in order
   int cutbacks = 0;
+  int predictor_retries = 0;    // load steps retried from u_n after failing from the PREDictor
   double time = 0;              // ttim at the end (last converged time)
   double prop = 0;              // proportional load factor at that time
   std::string linear_solver;    // "cholmod", "umfpack" or "cholmod+umfpack"

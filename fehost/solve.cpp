@@ -975,6 +975,7 @@ class Host {
   // Ax_, R_ and Rall_ are an isw 3 pass at the current u (the line search's
   // accepted s = 1): the next TANG of this Newton loop uses them
   bool tangent_ready_ = false;
+  bool predictor_ = true;  // PREDictor in use (false while a step is retried from u_n)
   int fail_el_ = 0, fail_code_ = 0;
 
   std::string element_failure() const {
@@ -1243,6 +1244,7 @@ class Host {
     keep_ref_ = cont && e0_ > 0;
     if (!keep_ref_) rnorm0_ = e0_ = 0;
     unaccepted_ = true;
+    if (!cont && predictor_ && !dk_.pred.empty()) predict();
     const int n = (int)loop.v[0];
     for (int k = 0; k < n; ++k) {
       for (const auto& c : loop.body) {
@@ -1261,6 +1263,23 @@ class Host {
     why = "Newton did not converge in " + std::to_string(n) + " iterations (LOOP at line " +
           std::to_string(loop.line) + ")";
     return false;
+  }
+
+  // PREDictor: a load step t_n -> t_n + dt starts at u_n + dt v on the free
+  // dofs and at the targets on the prescribed ones (so its first TANG has no
+  // bc correction), instead of FEAP's u_n.  The converged state does not
+  // depend on the start where the step's solution is unique.  (An
+  // over-predicted plastic state has a soft tangent where the material
+  // unloads stiffly: newton_step then retries from u_n.)
+  void predict() {
+    for (size_t g = 0; g < u_.size(); ++g) {
+      if (eq_[g] >= 0)
+        u_[g] = un_[g] + dt_ * dk_.pred[g];
+      else if (dk_.id[g])
+        u_[g] = target_[g];
+      du_iter_[g] = u_[g] - un_[g];
+    }
+    proj_current_ = reac_current_ = evaluated_ = tangent_ready_ = false;
   }
 
   bool form(std::string& why) {
@@ -1290,7 +1309,21 @@ class Host {
     fatal_ = false;
     const bool cont = continue_step_;
     continue_step_ = false;
-    if (newton(loop, why, cont)) {
+    bool ok = newton(loop, why, cont);
+    if (!ok && !fatal_ && !cont && predictor_ && !dk_.pred.empty()) {
+      // the step failed from the predictor: once more from u_n (FEAP's start),
+      // and its cutbacks too
+      if (!opt_.quiet) std::printf("   *PREDICTOR* %s: the step again from u_n\n", why.c_str());
+      ++res_.predictor_retries;
+      back_to_accepted();
+      predictor_ = false;
+      ok = newton(loop, why, cont);
+    }
+    struct Restore {
+      bool& p;
+      ~Restore() { p = true; }
+    } restore{predictor_};
+    if (ok) {
       if (cont && !res_.newton_iterations.empty()) {  // the same load step, after AUGM
         res_.newton_iterations.back() += iter_;
         last_iters_ += iter_;

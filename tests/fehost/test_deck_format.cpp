@@ -159,9 +159,16 @@ TEST(DeckFormat, NumbersRoundTripBitForBit) {
   d.nhist.assign(11 * (size_t)d.numnp, 0.0);
   for (size_t k = 0; k < d.nhist.size(); ++k) d.nhist[k] = v[k % n] * (k % 3 ? 1 : -1);
   d.props[0].tmax = v[1];
+  d.pred.assign(2 * (size_t)d.numnp, 0.0);
+  for (int i = 0; i < n; ++i) d.pred[2 * i + 1] = v[n - 1 - i];
   const fehost::Deck e = fehost::parse_deck_string(fehost::format_deck(d), "n.inp");
   EXPECT_EQ(fehost::deck_difference(d, e, false), "");
   EXPECT_TRUE(std::signbit(e.x[2 * 7]));
+  // a PREDictor of rates 0 stays a PREDictor (it changes Newton's start)
+  d.pred.assign(d.pred.size(), 0.0);
+  const fehost::Deck z = fehost::parse_deck_string(fehost::format_deck(d), "n.inp");
+  EXPECT_EQ(z.pred.size(), d.pred.size());
+  EXPECT_EQ(fehost::deck_difference(d, z, false), "");
 }
 
 // A solve of the in-memory Deck and of its parsed text: the same

@@ -432,6 +432,74 @@ TEST(FehostNewton, LineSearchKeepsTheSolution) {
   EXPECT_NE(log.find("  step "), std::string::npos) << "no searched step on a deck that stalls without it\n" << log;
 }
 
+// PREDictor (an extrapolation start): the same converged state as FEAP's
+// start at u_n, in fewer iterations when the rates are close to the
+// solution's; with the exact solution's rates a step converges at once.
+// Sub-steps of a cut-back step start from the predictor too.
+TEST(FehostPredictor, SameStateFewerIterations) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(8, 4, 4.0, 2.0, 0.3);
+  DeckSpec s;
+  tension_bcs(b, 0.12, s, true);
+  s.batch = "  TOL,,1e-24\n" + time_loop(2, 0.5, 30);
+  s.after = kRamp;
+  const fehost::Deck plain_deck = fehost::parse_deck_string(deck_text(b, s), "p0.inp");
+  const fehost::RunResult plain = fehost::solve(plain_deck, quiet_opts(false));
+  ASSERT_TRUE(plain.ok) << plain.message;
+  ASSERT_EQ(plain.newton_iterations.size(), 2u);
+  auto with_rates = [&](double scale, const char* name) {
+    fehost::Deck d = plain_deck;
+    d.file = name;
+    d.pred.assign(2 * (size_t)b.numnp(), 0.0);
+    for (int n = 0; n < b.numnp(); ++n)
+      for (int i = 0; i < 2; ++i) d.pred[2 * n + i] = scale * plain.u(i, n);  // u(t=1) / 1
+    return fehost::solve(d, quiet_opts(false));
+  };
+  // rates of the mean motion: each step starts at u_n + 0.5 u(1)
+  const fehost::RunResult pr = with_rates(1.0, "p1.inp");
+  ASSERT_TRUE(pr.ok) << pr.message;
+  EXPECT_EQ(pr.cutbacks, 0);
+  EXPECT_NEAR((pr.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-10);
+  EXPECT_NEAR(right_force(b, pr), right_force(b, plain), 1e-9 * std::fabs(right_force(b, plain)));
+  EXPECT_EQ(pr.predictor_retries, 0);
+  EXPECT_LT(pr.newton_iterations[0], plain.newton_iterations[0]);
+  EXPECT_LT(pr.newton_iterations[1], plain.newton_iterations[1]);
+  // half the motion: the same state
+  const fehost::RunResult half = with_rates(0.5, "ph.inp");
+  ASSERT_TRUE(half.ok) << half.message;
+  EXPECT_EQ(half.cutbacks, 0);
+  EXPECT_NEAR((half.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-10);
+  // twice the motion: an over-predicted plastic state, whose soft tangent
+  // sends Newton astray; the step is retried from u_n (FEAP's start) and ends
+  // in the same state without a cutback
+  const fehost::RunResult far = with_rates(2.0, "p2.inp");
+  ASSERT_TRUE(far.ok) << far.message;
+  EXPECT_GE(far.predictor_retries, 1);
+  EXPECT_EQ(far.cutbacks, 0);
+  EXPECT_NEAR((far.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-10);
+}
+
+TEST(FehostPredictor, ExactRatesConvergeInTheFirstIteration) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(6, 3, 3.0, 1.5, 0.3);
+  DeckSpec s;
+  s.material = "210000, 0.3, 1e9, 0, 1";  // elastic: one step's solution is unique
+  tension_bcs(b, 0.05, s, true);
+  s.batch = time_loop(1, 1.0, 20);
+  s.after = kRamp;
+  fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "e0.inp");
+  const fehost::RunResult plain = fehost::solve(d, quiet_opts(false));
+  ASSERT_TRUE(plain.ok) << plain.message;
+  ASSERT_GE(plain.newton_iterations[0], 3);
+  d.pred.assign(2 * (size_t)b.numnp(), 0.0);
+  for (int n = 0; n < b.numnp(); ++n)
+    for (int i = 0; i < 2; ++i) d.pred[2 * n + i] = plain.u(i, n);
+  const fehost::RunResult pr = fehost::solve(d, quiet_opts(false));
+  ASSERT_TRUE(pr.ok) << pr.message;
+  EXPECT_EQ(pr.newton_iterations[0], 1);
+  EXPECT_NEAR((pr.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+}
+
 // The line search's passes form the tangent (isw 3) and the next TANG uses
 // it when their s is accepted: the same log, bit for bit the same state,
 // fewer element passes; Newton stays quadratic.
@@ -832,6 +900,32 @@ TEST(FehostCutback, HalvesTheStepUntilItConverges) {
   EXPECT_EQ(r.newton_iterations.size(), 2u);
   EXPECT_NEAR(r.time, 1.0, 1e-15);
   EXPECT_NEAR(r.u(0, b.node(b.nx, 0) - 1), 0.01, 1e-15);
+}
+
+// A step that fails from the PREDictor is retried from u_n and cut back as
+// without it: USER 5 fails where u - u_n > 0.006, so the start at the exact
+// solution (0.01) fails; then the run is the plain one, bit for bit.
+TEST(FehostCutback, AStepThatFailsFromThePredictorIsRetriedFromUn) {
+  const Block b = make_block(3, 2, 3.0, 2.0, 0.2);
+  DeckSpec s;
+  s.user = 5;
+  s.material = "1000, 0.25, 0.006";
+  tension_bcs(b, 0.01, s);
+  s.batch = time_loop(1, 1.0, 5);
+  s.after = kRamp;
+  fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "cutp.inp");
+  const fehost::RunResult plain = fehost::solve(d, quiet_opts());
+  ASSERT_TRUE(plain.ok) << plain.message;
+  d.pred.assign(2 * (size_t)b.numnp(), 0.0);
+  for (int n = 0; n < b.numnp(); ++n)
+    for (int i = 0; i < 2; ++i) d.pred[2 * n + i] = plain.u(i, n);
+  const fehost::RunResult r = fehost::solve(d, quiet_opts());
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.predictor_retries, 1);
+  EXPECT_EQ(plain.predictor_retries, 0);
+  EXPECT_EQ(r.cutbacks, plain.cutbacks);
+  EXPECT_EQ(r.newton_iterations, plain.newton_iterations);
+  EXPECT_EQ((r.u - plain.u).cwiseAbs().maxCoeff(), 0.0);
 }
 
 // Cutbacks exhausted: ok = false, a message that says so, and the state of
