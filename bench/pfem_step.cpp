@@ -9,10 +9,12 @@
 //
 // The step: the paper's cutting material and tool (inputs/cutting.case) on a
 // 5 x 2 mm workpiece, lattice spacing h chosen for the particle count, tool
-// touching the workpiece (gap 0); an untimed warm-up step indents it by 1.5 h,
+// touching the workpiece (gap 0); an untimed warm-up step indents it by 1.5 h
+// and an untimed regular step follows (so that every timed step has a last
+// step's motion for its predictor, as the driver's steps after the first),
 // then `kSteps` consecutive timed steps (remesh included, the driver's code
-// path: build_mesh, make_bc, contact_candidates, build_deck, solve_deck,
-// update_particles) drive h/10 each (as inputs/cutting.case).  Row "1" is
+// path: build_mesh, make_bc, contact_candidates, predictor_rates, build_deck,
+// solve_deck, update_particles) drive h/10 each (as inputs/cutting.case).  Row "1" is
 // the first of them; row "mean" the mean over all of them (one step is noisy:
 // remeshing changes the contact set and the Newton count from step to step).
 #include <sys/resource.h>
@@ -96,7 +98,9 @@ int main(int argc, char** argv) {
     const double du = h / 10;  // as in inputs/cutting.case
 
     // warm-up (not timed): indent the tool by 1.5 h in 3 increments, so that the
-    // timed steps start from a remeshed, plastically deformed, contacting state
+    // timed steps start from a remeshed, plastically deformed, contacting state,
+    // then one regular step
+    double u = 1.5 * h;
     {
       Mesh m0 = build_mesh(p, c.alpha);
       Case cw = c;
@@ -115,8 +119,7 @@ int main(int argc, char** argv) {
       update_particles(p, m0, r0);
     }
     Parts mean;
-    double u = 1.5 * h;
-    for (int k = 1; k <= kSteps; ++k) {
+    for (int k = 0; k <= kSteps; ++k) {  // k = 0: the untimed regular step
       Parts t;
       const auto t_step = clk::now();
       auto t0 = clk::now();
@@ -136,6 +139,7 @@ int main(int argc, char** argv) {
       spec.tool = &tool;
       Bc bc = make_bc(c, p, m, du, 0, 0, {});
       spec.contact = contact_candidates(c, p, m, tool, du);
+      spec.predictor = predictor_rates(p, du);
       t.bc = since(t0);
       t0 = clk::now();
       const fehost::Deck d = build_deck(c, p, m, bc, spec, "bench.inp");
@@ -163,7 +167,7 @@ int main(int argc, char** argv) {
       t.rest = t_fehost - (t.setup + t.assem + t.factor + t.solve);
       t0 = clk::now();
       const Forces F = measure_forces(c, p, m, r, spec);
-      update_particles(p, m, r);
+      update_particles(p, m, r, du);
       const double pen = max_penetration(p, m, tool);
       t.update = since(t0);
       t.step = t_before_format + since(t_after_format);
@@ -174,6 +178,7 @@ int main(int argc, char** argv) {
         std::printf("%9zu: step %d: no cutting force (F_c = %g)\n", p.size(), k, F.rx);
         return 1;
       }
+      if (k == 0) continue;
       if (k == 1) row(p.size(), h, m.tri.size(), "1", t, r.linear_solver.c_str(), target == 20000);
       mean.add(t);
       if (k == kSteps) {

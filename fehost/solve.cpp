@@ -976,6 +976,8 @@ class Host {
   // accepted s = 1): the next TANG of this Newton loop uses them
   bool tangent_ready_ = false;
   bool predictor_ = true;  // PREDictor in use (false while a step is retried from u_n)
+  bool predicted_ = false;  // this Newton loop started from it
+  int stalled_ = 0;         // consecutive line-search steps s < 0.01
   int fail_el_ = 0, fail_code_ = 0;
 
   std::string element_failure() const {
@@ -1024,11 +1026,16 @@ class Host {
       return false;
     }
     if (!solve) return true;
+    // a step started from the PREDictor: the reference energy is at least
+    // v K v of its free-dof increment v, which is what FEAP's first energy
+    // du K du is when the start is close (an exact start, e.g. a rigid motion,
+    // has a first energy at round-off that no iteration gets below)
+    const double e_start = ref && predicted_ ? start_energy() : 0.0;
     if (!linear_solve(why)) return false;
     double energy = 0;
     for (int k = 0; k < neq_; ++k) energy += sol_[k] * R_[k];
     energy = std::fabs(energy);
-    if (ref) e0_ = energy;
+    if (ref) e0_ = std::max(energy, e_start);
     if (!std::isfinite(energy)) {
       why = "non-finite solution (singular tangent?)";
       return false;
@@ -1060,6 +1067,14 @@ class Host {
                  (first && rnorm0_ == 0.0);
     if (iter_ > 3 && rnorm > 1e8 * std::max(rnorm0_, 1e-300)) {
       why = "Newton diverges (residual ratio " + std::to_string(rratio) + ")";
+      return false;
+    }
+    // from the PREDictor: a line search stalled at s < 0.01 twice in a row does
+    // not recover (cutting runs: it stays there to the end of the loop); the
+    // step is retried from u_n at once
+    stalled_ = s < 0.01 ? stalled_ + 1 : 0;
+    if (predicted_ && !converged_ && stalled_ >= 2) {
+      why = "line search stalled (s < 0.01 twice) from the predictor";
       return false;
     }
     return true;
@@ -1244,6 +1259,8 @@ class Host {
     keep_ref_ = cont && e0_ > 0;
     if (!keep_ref_) rnorm0_ = e0_ = 0;
     unaccepted_ = true;
+    predicted_ = false;
+    stalled_ = 0;
     if (!cont && predictor_ && !dk_.pred.empty()) predict();
     const int n = (int)loop.v[0];
     for (int k = 0; k < n; ++k) {
@@ -1280,6 +1297,22 @@ class Host {
       du_iter_[g] = u_[g] - un_[g];
     }
     proj_current_ = reac_current_ = evaluated_ = tangent_ready_ = false;
+    predicted_ = true;
+  }
+
+  // |v . K v| for the free-dof part v of u - u_n, K the assembled tangent
+  // (upper triangle unless full_)
+  double start_energy() const {
+    std::vector<double> v(neq_, 0.0);
+    for (size_t g = 0; g < u_.size(); ++g)
+      if (eq_[g] >= 0) v[eq_[g]] = u_[g] - un_[g];
+    double q = 0;
+    for (int c = 0; c < neq_; ++c)
+      for (int k = Ap_[c]; k < Ap_[c + 1]; ++k) {
+        const int r = Ai_[k];
+        q += (full_ || r == c ? 1.0 : 2.0) * Ax_[k] * v[r] * v[c];
+      }
+    return std::fabs(q);
   }
 
   bool form(std::string& why) {

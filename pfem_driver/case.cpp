@@ -52,6 +52,15 @@ Key real(const char* what, F ref, std::function<bool(double)> ok) {
           }};
 }
 template <class F>
+Key yes_no(F ref) {
+  return {"yes or no", [ref](const std::string& v, Case& c) {
+            if (v == "yes" || v == "true" || v == "1") ref(c) = true;
+            else if (v == "no" || v == "false" || v == "0") ref(c) = false;
+            else return false;
+            return true;
+          }};
+}
+template <class F>
 Key integer(const char* what, F ref, std::function<bool(int)> ok) {
   return {what, [ref, ok](const std::string& v, Case& c) {
             int i;
@@ -137,12 +146,8 @@ std::map<std::string, Key> key_table() {
   t["drive.tolerance"] = real("a number >= 0 and < 1 (0 = fehost's default 1e-16)",
                               [](Case& c) -> double& { return c.drive.tolerance; },
                               [](double d) { return d >= 0 && d < 1; });
-  t["drive.line_search"] = {"yes or no", [](const std::string& v, Case& c) {
-                               if (v == "yes" || v == "true" || v == "1") c.drive.line_search = true;
-                               else if (v == "no" || v == "false" || v == "0") c.drive.line_search = false;
-                               else return false;
-                               return true;
-                             }};
+  t["drive.line_search"] = yes_no([](Case& c) -> bool& { return c.drive.line_search; });
+  t["drive.predictor"] = yes_no([](Case& c) -> bool& { return c.drive.predictor; });
   t["drive.line_search_tol"] = real("a number > 0 and < 1", [](Case& c) -> double& { return c.drive.line_search_tol; },
                                     [](double d) { return d > 0 && d < 1; });
   auto F = [&](const char* k, double Case::Drive::*m) {
@@ -164,12 +169,7 @@ std::map<std::string, Key> key_table() {
   t["output.decks_every"] = integer("an integer >= 0 (0 = no decks)",
                                     [](Case& c) -> int& { return c.output.decks_every; },
                                     [](int i) { return i >= 0; });
-  t["output.progress"] = {"yes or no", [](const std::string& v, Case& c) {
-                            if (v == "yes" || v == "true" || v == "1") c.output.progress = true;
-                            else if (v == "no" || v == "false" || v == "0") c.output.progress = false;
-                            else return false;
-                            return true;
-                          }};
+  t["output.progress"] = yes_no([](Case& c) -> bool& { return c.output.progress; });
   return t;
 }
 

@@ -64,6 +64,7 @@ struct Case {
     int retries = 4;              // halvings of a failed PFEM step before the run stops
     bool line_search = true;      // FEAP's LINE (energy line search) in the step decks
     double line_search_tol = 0.4; // its tolerance: accept s when |g(s)| <= tol |g(0)| (FEAP's default 0.8)
+    bool predictor = true;        // PREDictor in the step decks: Newton starts from the last step's motion, scaled
     double tolerance = 1e-12;     // TOL of the step decks (Newton energy criterion); 0 = fehost's default 1e-16 (pfem_driver/README.md)
     double F11 = 1, F12 = 0, F21 = 0, F22 = 1;  // block: target homogeneous deformation
     BlockDrive block = BlockDrive::affine;

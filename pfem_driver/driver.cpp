@@ -198,6 +198,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     spec.u0 = u;
     spec.du = du;
     Bc bc = make_bc(c, p, mesh, du, u / c.drive.total, du / c.drive.total, affine_set);
+    if (c.drive.predictor) spec.predictor = predictor_rates(p, du);
     if (cutting) {
       spec.tool = &tool;
       spec.contact = contact_candidates(c, p, mesh, tool, du);
@@ -242,7 +243,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     if (hooks.on_step) hooks.on_step(step + 1, p, mesh, r);
     const auto t3 = clock::now();
     const Forces F = measure_forces(c, p, mesh, r, spec);
-    update_particles(p, mesh, r);
+    update_particles(p, mesh, r, du);
     u += du;
     ++step;
     tries = 0;
@@ -251,6 +252,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     S.steps = step;
     S.u = u;
     S.newton += newton;
+    S.predictor_retries += r.predictor_retries;
 
     const double pen = cutting ? max_penetration(p, mesh, tool) : 0;
     S.max_penetration = std::max(S.max_penetration, pen);
@@ -285,12 +287,12 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
       char b[512];
       std::snprintf(b, sizeof b,
                     "step %d u %.6g du %.4g | %zu elements, %zu boundary segments, %zu loops, %zu without "
-                    "element (%zu isolated, %zu singular edges), %d held floating | %zu contact | newton %d cutbacks %d | "
+                    "element (%zu isolated, %zu singular edges), %d held floating | %zu contact | newton %d cutbacks %d predictor retries %d | "
                     "F %.6g %.6g contact %.6g %.6g pen %.3g | mesh %.3fs bc %.3fs deck %.3fs solve %.3fs update %.3fs "
                     "output %.3fs",
                     step, u, du, mesh.tri.size(), mesh.shape.boundary.size(), mesh.shape.loops.size(),
                     mesh.unmeshed.size(), mesh.shape.isolated.size(), mesh.shape.singular_edges.size(),
-                    bc.floating, spec.contact.size(), newton, r.cutbacks, F.rx, F.ry, F.cx, F.cy, pen, t_mesh, t_bc, t_deck,
+                    bc.floating, spec.contact.size(), newton, r.cutbacks, r.predictor_retries, F.rx, F.ry, F.cx, F.cy, pen, t_mesh, t_bc, t_deck,
                     t_solve, t_update, t_output);
       say(b);
     }
@@ -317,8 +319,8 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
   S.final_mesh = mesh;
   if (S.exit_code == 0) {
     char b[256];
-    std::snprintf(b, sizeof b, "done: %d steps, u = %.6g, %d Newton iterations, %d retries, %.2f s", S.steps, S.u,
-                  S.newton, S.retries, secs(t_start));
+    std::snprintf(b, sizeof b, "done: %d steps, u = %.6g, %d Newton iterations, %d retries, %d predictor retries, %.2f s",
+                  S.steps, S.u, S.newton, S.retries, S.predictor_retries, secs(t_start));
     S.message = b;
   }
   say(S.message);

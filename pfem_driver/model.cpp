@@ -114,6 +114,7 @@ Particles make_particles(const Case& c) {
   p.sigma.assign(p.X.size(), {0, 0, 0, 0});
   p.mises.assign(p.X.size(), 0);
   p.fpnorm.assign(p.X.size(), std::sqrt(3.0));
+  p.last_u.assign(p.X.size(), Eigen::Vector2d::Zero());
   std::vector<alpha_shape::Point> pts(p.X.size());
   for (size_t i = 0; i < p.X.size(); ++i) pts[i] = {p.X[i].x(), p.X[i].y()};
   p.H = alpha_shape::smallest_distance(pts);  // = h on the lattice; stored, never recomputed

@@ -30,6 +30,10 @@ struct Particles {
   // last projected output fields (isw = 8), 0 for particles without an element
   std::vector<std::array<double, 4>> sigma;  // Cauchy s11 s22 s33 s12
   std::vector<double> mises, fpnorm;
+  // the last PFEM step's displacement and drive increment (last_du = 0: no
+  // step yet): the extrapolation predictor of the next step (step.hpp)
+  std::vector<Eigen::Vector2d> last_u;
+  double last_du = 0;
   size_t size() const { return x.size(); }
   double* h(size_t i) { return &hist[PFEM_NHIST * i]; }
   const double* h(size_t i) const { return &hist[PFEM_NHIST * i]; }

@@ -21,6 +21,7 @@ struct RunSummary {
   int exit_code = 0;            // 0 ok, 1 bad input / files, 3 step failed after all retries
   std::string message;
   int steps = 0, newton = 0, retries = 0;
+  int predictor_retries = 0;    // steps fehost retried from rest after failing from the predictor
   double u = 0;                 // drive reached
   double max_penetration = 0;   // largest tool penetration of any meshed particle after any step
   bool separated = false;       // tensile: the grips are no longer connected by the mesh

@@ -280,6 +280,13 @@ fehost::Deck build_deck(const Case& c, const Particles& p, const Mesh& m, const 
     d.d0[2 * n] = bc.u[n].x();
     d.d0[2 * n + 1] = bc.u[n].y();
   }
+  // PREDictor: rates of the free dofs (fehost ignores them on prescribed ones)
+  if (!spec.predictor.empty()) {
+    d.pred.assign(2 * (size_t)np, 0.0);
+    for (int n = 0; n < np; ++n)
+      for (int i = 0; i < 2; ++i)
+        if (!(bc.fix[n] & (1u << i))) d.pred[2 * n + i] = spec.predictor[n][i];
+  }
   if (!held_body.nodes.empty()) d.groups.push_back(std::move(held_body));
   if (!held_free.nodes.empty()) d.groups.push_back(std::move(held_free));
   // nodal history F(5) Fp(5) psi at the step start (elmt/pfem_elmt.h)
@@ -340,10 +347,22 @@ double frobenius_fp(const double r[PFEM_NHIST]) {
   return std::sqrt(s);
 }
 
-void update_particles(Particles& p, const Mesh& m, const fehost::RunResult& r) {
+std::vector<Eigen::Vector2d> predictor_rates(const Particles& p, double du) {
+  std::vector<Eigen::Vector2d> v;
+  if (!(p.last_du > 0) || p.last_u.size() != p.size()) return v;
+  const double s = du / p.last_du;
+  v.resize(p.size());
+  for (size_t i = 0; i < p.size(); ++i) v[i] = s * p.last_u[i];
+  return v;
+}
+
+void update_particles(Particles& p, const Mesh& m, const fehost::RunResult& r, double du) {
   const bool have = r.nodal.rows() >= PFEM_NPROJ && r.nodal.cols() == (long)p.size();
+  p.last_u.resize(p.size());
+  p.last_du = du;
   for (size_t i = 0; i < p.size(); ++i) {
-    p.x[i] += Eigen::Vector2d(r.u(0, i), r.u(1, i));  // x_{n+1} = x_n + u
+    p.last_u[i] = Eigen::Vector2d(r.u(0, i), r.u(1, i));
+    p.x[i] += p.last_u[i];  // x_{n+1} = x_n + u
     if (!m.meshed[i]) {
       p.sigma[i] = {0, 0, 0, 0};
       p.mises[i] = 0;

@@ -7,7 +7,8 @@
 //                (pfem_driver/README.md, "Step decks"); its text
 //                (fehost::format_deck) only for the decks that are kept
 //   solve_deck   fehost::solve, in-process
-//   update       x += u, nodal history from the isw = 8 projection (eqs. 16, 26-30)
+//   update       x += u, nodal history from the isw = 8 projection (eqs. 16, 26-30);
+//                u kept for the next step's predictor
 #pragma once
 #include <Eigen/Core>
 #include <array>
@@ -69,7 +70,15 @@ struct DeckSpec {
   double u0 = 0, du = 0;                      // drive before the step, and its increment
   const pfem_contact_params* tool = nullptr;  // cutting only
   std::vector<int> contact;                   // candidate particles (one USER 2 element each)
+  std::vector<Eigen::Vector2d> predictor;     // PREDictor rates per particle (empty: none)
 };
+
+// The extrapolation predictor of a step of drive increment du: the last
+// step's displacement scaled to du, v = last_u du / last_du, as rates over the
+// deck's time (0..1 per PFEM step); empty before the first step.  Newton then
+// starts from the motion the particles had, not from rest (fehost/README.md,
+// PREDictor).
+std::vector<Eigen::Vector2d> predictor_rates(const Particles& p, double du);
 
 // The FEAP deck of one PFEM step, in memory (deck node n = particle n-1), with
 // its comments (drive, counts, H, alpha) as notes and the line numbers its
@@ -89,7 +98,8 @@ fehost::RunResult solve_deck(const fehost::Deck& d, int threads = 0);
 // Particle update after a converged solve: x += u for every particle (held
 // ones have u = 0); nodal history and output fields from the projection for
 // meshed particles; unmeshed particles keep their history, stresses set to 0.
-void update_particles(Particles& p, const Mesh& m, const fehost::RunResult& r);
+// u and du (the step's drive increment; 0: none) are kept for predictor_rates.
+void update_particles(Particles& p, const Mesh& m, const fehost::RunResult& r, double du = 0);
 
 // Cauchy stress, |F_p|, von Mises, for outputs.
 double frobenius_fp(const double rec[PFEM_NHIST]);

@@ -500,6 +500,32 @@ TEST(FehostPredictor, ExactRatesConvergeInTheFirstIteration) {
   EXPECT_NEAR((pr.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-12);
 }
 
+// An exact start of a stress-free motion (the driven workpiece before the
+// tool touches it): the first energy is at round-off, so the reference is
+// v K v of the predicted increment, and the step converges at once instead
+// of iterating on round-off until the loop gives up.
+TEST(FehostPredictor, RigidMotionConvergesInTheFirstIteration) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const Block b = make_block(6, 3, 3.0, 1.5, 0.3);
+  DeckSpec s;
+  const int nx1 = b.nx + 1;
+  s.boun = "  1, " + std::to_string(nx1) + ", 1, 0\n  " + std::to_string(b.node(0, b.ny)) + ", 0, 1, 0\n  1, 0, 1, 1\n";
+  s.disp = "  1, " + std::to_string(nx1) + ", 0.05, 0\n  " + std::to_string(b.node(0, b.ny)) + ", 0, 0.05, 0\n";
+  s.batch = "  TOL,,1e-12\n" + time_loop(1, 1.0, 10);
+  s.after = kRamp;
+  fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "rigid.inp");
+  d.pred.assign(2 * (size_t)b.numnp(), 0.0);
+  for (int n = 0; n < b.numnp(); ++n) d.pred[2 * n] = 0.05;
+  const fehost::RunResult r = fehost::solve(d, quiet_opts(false));
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.predictor_retries, 0);
+  EXPECT_EQ(r.newton_iterations, (std::vector<int>{1}));
+  for (int n = 0; n < b.numnp(); ++n) {
+    EXPECT_NEAR(r.u(0, n), 0.05, 1e-14);
+    EXPECT_NEAR(r.u(1, n), 0.0, 1e-14);
+  }
+}
+
 // The line search's passes form the tangent (isw 3) and the next TANG uses
 // it when their s is accepted: the same log, bit for bit the same state,
 // fewer element passes; Newton stays quadratic.
