@@ -154,10 +154,11 @@ RealStep real_step() {
     s.spec.tool = &s.tool;
     s.spec.contact = contact_candidates(s.c, s.p, s.m, s.tool, s.spec.du);
     s.bc = make_bc(s.c, s.p, s.m, s.spec.du, 0, 0.1, {});
+    s.spec.predictor = predictor_rates(s.p, s.spec.du);  // step 2: step 1's motion
     if (step == 2) break;
     fehost::RunResult r = solve_deck(build_deck(s.c, s.p, s.m, s.bc, s.spec, "step_0001.inp"));
     EXPECT_TRUE(r.ok) << r.message;
-    update_particles(s.p, s.m, r);
+    update_particles(s.p, s.m, r, s.spec.du);
   }
   return s;
 }
@@ -275,6 +276,49 @@ TEST(DriverDeck, LineSearchTolKeyGoesIntoTheBatch) {
       EXPECT_NE(std::string(e.what()).find("line_search_tol"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("t.case:"), std::string::npos) << e.what();
     }
+  }
+}
+
+// The predictor: the last step's motion scaled to this step's drive, in the
+// deck's PREDictor on the free dofs only; none before the first step; the
+// [drive] predictor key (default yes).
+TEST(DriverDeck, PredictorRatesAndKey) {
+  RealStep s = real_step();
+  ASSERT_EQ(s.spec.predictor.size(), s.p.size());
+  const std::vector<Eigen::Vector2d> v = predictor_rates(s.p, 2 * s.spec.du);
+  ASSERT_EQ(v.size(), s.p.size());
+  double vmax = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    EXPECT_EQ(v[i], 2.0 * s.p.last_u[i]) << i;
+    EXPECT_EQ(s.spec.predictor[i], s.p.last_u[i]) << i;
+    vmax = std::max(vmax, v[i].norm());
+  }
+  EXPECT_GT(vmax, 0.1);  // the driven workpiece moved by du = 0.1
+  const fehost::Deck d = build_deck(s.c, s.p, s.m, s.bc, s.spec, "p.inp");
+  ASSERT_EQ(d.pred.size(), 2 * s.p.size());
+  int free = 0;
+  for (size_t n = 0; n < s.p.size(); ++n)
+    for (int i = 0; i < 2; ++i) {
+      const bool fixed = s.bc.fix[n] & (1u << i);
+      free += !fixed;
+      EXPECT_EQ(d.pred[2 * n + i], fixed ? 0.0 : s.spec.predictor[n][i]) << n << " " << i;
+    }
+  EXPECT_GT(free, 0);
+  EXPECT_TRUE(predictor_rates(make_particles(s.c), 0.1).empty());
+  s.spec.predictor.clear();
+  EXPECT_TRUE(build_deck(s.c, s.p, s.m, s.bc, s.spec, "p.inp").pred.empty());
+  const std::string base =
+      "[material]\nE = 210000\nnu = 0.3\nsy = 235\nk = 2100\nm = 1\n[pfem]\nalpha = 0.8\n[geometry]\nh = 0.2\n"
+      "length = 2\nheight = 1\n[tool]\ndepth_of_cut = 0.5\nrake_angle = 10\nclearance_angle = 7\n[drive]\n"
+      "total = 1\nsteps = 10\n";
+  EXPECT_TRUE(parse_case_string(base, "t.case").drive.predictor);
+  EXPECT_FALSE(parse_case_string(base + "predictor = no\n", "t.case").drive.predictor);
+  try {
+    parse_case_string(base + "predictor = maybe\n", "t.case");
+    ADD_FAILURE() << "predictor = maybe accepted";
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("predictor"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("yes or no"), std::string::npos) << e.what();
   }
 }
 

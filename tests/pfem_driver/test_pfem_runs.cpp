@@ -178,6 +178,7 @@ TEST(PfemRun, WrittenDeckReproducesTheStep) {
     char name[64];
     std::snprintf(name, sizeof name, "/decks/step_%04d.inp", step);
     fehost::Deck d = fehost::parse_deck_file(dir + name);
+    EXPECT_EQ(d.pred.empty(), step == 1);  // the predictor of step 4 is in its deck
     fehost::RunOptions opt;
     opt.write_outputs = false;
     opt.quiet = true;
@@ -188,6 +189,36 @@ TEST(PfemRun, WrittenDeckReproducesTheStep) {
     EXPECT_GT(scale, 0.0);
     EXPECT_LE((r.u - u_in[step]).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, scale)) << "step " << step;
   }
+}
+
+// [drive] predictor: every step after the first starts Newton from the last
+// step's motion (the deck's PREDictor), which takes fewer iterations than
+// the start from rest and converges to the same states (the forces of the
+// first steps, before a different Newton path can pick a different remeshing
+// event, agree to the Newton tolerance).
+TEST(PfemRun, PredictorSavesNewtonIterationsNotAccuracy) {
+  std::map<int, double> fc[2];
+  int newton[2] = {0, 0}, retries[2] = {0, 0};
+  for (int with = 0; with < 2; ++with) {
+    Case c = parse_case_string(small_cut(30, 0.3, 0), "cut.case");
+    c.drive.predictor = with == 1;
+    RunHooks hooks;
+    hooks.on_solved = [&](int step, const fehost::Deck& d, const fehost::RunResult& r) {
+      EXPECT_EQ(!d.pred.empty(), with == 1 && step > 1) << "step " << step;
+      if (r.ok) fc[with][step] = r.reaction.row(0).sum();
+    };
+    RunSummary S = run_case(c, tmpdir(with ? "pred1" : "pred0"), hooks);
+    ASSERT_EQ(S.exit_code, 0) << S.message;
+    newton[with] = S.newton;
+    retries[with] = S.predictor_retries;
+  }
+  RecordProperty("newton_without", newton[0]);
+  RecordProperty("newton_with", newton[1]);
+  EXPECT_EQ(retries[0], 0);
+  EXPECT_LT(newton[1], 0.85 * newton[0]);  // measured: 231 -> 133
+  ASSERT_GT(fc[0][10], 50.0);              // the tool cuts from step 3 on
+  for (int step = 1; step <= 10; ++step)
+    EXPECT_NEAR(fc[1][step], fc[0][step], 1e-8 * fc[0][10]) << "step " << step;
 }
 
 // A homogeneous deformation split over several PFEM steps, remeshed in
