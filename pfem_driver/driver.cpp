@@ -219,9 +219,22 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     fehost::RunResult r = solve_deck(deck, hooks.threads);
     const double t_solve = secs(t2);
     if (hooks.on_solved) hooks.on_solved(step + 1, deck, r);
+    // a converged step in which a particle went through the tool is a failed
+    // step (depth 0.1 H: penalty penetrations stay near 0.01 H)
+    std::string why = r.message;
+    if (r.ok && cutting) {
+      const int k = passed_through_tool(p, r, tool, 0.1 * p.H);
+      if (k >= 0) {
+        char b[200];
+        std::snprintf(b, sizeof b, "particle %d went through the tool, from (%.6g, %.6g) to (%.6g, %.6g)", k,
+                      p.x[k].x(), p.x[k].y(), p.x[k].x() + r.u(0, k), p.x[k].y() + r.u(1, k));
+        why = b;
+        r.ok = false;
+      }
+    }
     if (!r.ok) {
       std::ostringstream o;
-      o << "step " << step + 1 << ": solve failed at drive increment " << du << " (" << r.message << ")";
+      o << "step " << step + 1 << ": solve failed at drive increment " << du << " (" << why << ")";
       if (tries < c.drive.retries) {
         factor /= 2;
         ++tries;

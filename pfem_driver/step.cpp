@@ -189,6 +189,30 @@ double max_penetration(const Particles& p, const Mesh& m, const pfem_contact_par
   return pen;
 }
 
+int passed_through_tool(const Particles& p, const fehost::RunResult& r, const pfem_contact_params& tool,
+                        double depth) {
+  const double box = tool.face_length + tool.edge_radius;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector2d a = p.x[i], u(r.u(0, i), r.u(1, i));
+    const double len = u.norm();
+    if (!(len > depth)) continue;  // a path shorter than depth cannot reach depth
+    if (std::min(std::abs(a.x() - tool.tip_x), std::abs(a.x() + u.x() - tool.tip_x)) > box + len ||
+        std::min(std::abs(a.y() - tool.tip_y), std::abs(a.y() + u.y() - tool.tip_y)) > box + len)
+      continue;
+    // samples at most depth/2 apart: g is 1-Lipschitz, so a path reaching
+    // -depth has a sample below -0.75 depth
+    const int n = (int)std::ceil(2 * len / depth);
+    for (int k = 0; k <= n; ++k) {
+      const Eigen::Vector2d x = a + (double)k / n * u;
+      const double xv[2] = {x.x(), x.y()};
+      double g = 0;
+      pfem_tool_distance(&tool, xv, &g, nullptr, nullptr);
+      if (g < -0.5 * depth) return (int)i;
+    }
+  }
+  return -1;
+}
+
 namespace {
 std::string num(double v) { return fehost::format_number(v); }  // as format_deck writes numbers
 

@@ -322,6 +322,54 @@ TEST(DriverDeck, PredictorRatesAndKey) {
   }
 }
 
+// passed_through_tool: a path across the tool's edge is found even when both
+// ends lie outside (the far one under the flank), a path grazing the edge is
+// not; the depth that counts is depth/2.
+TEST(DriverStep, PathThroughTheToolIsFound) {
+  RealStep s = real_step();
+  const pfem_contact_params& t = s.tool;
+  auto g_at = [&](const Eigen::Vector2d& x) {
+    const double v[2] = {x.x(), x.y()};
+    double g = 0;
+    pfem_tool_distance(&t, v, &g, nullptr, nullptr);
+    return g;
+  };
+  auto deepest = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    double m = 1e300;
+    for (int k = 0; k <= 2000; ++k) m = std::min(m, g_at(a + k / 2000.0 * (b - a)));
+    return m;
+  };
+  // a chord between the two faces, just outside them, cuts the rounded edge
+  // a little: the shortest whose deepest point is below -0.004
+  const double rk = t.rake_deg * M_PI / 180, cl = t.clearance_deg * M_PI / 180;
+  const Eigen::Vector2d tip(t.tip_x, t.tip_y), up(std::sin(rk), std::cos(rk)), out_r(-std::cos(rk), std::sin(rk));
+  const Eigen::Vector2d right(std::cos(cl), std::sin(cl)), out_f(std::sin(cl), -std::cos(cl));
+  Eigen::Vector2d ga, gb;
+  for (double L = 0.001; L < 0.2; L += 0.0005) {
+    ga = tip + L * up + 0.002 * out_r, gb = tip + L * right + 0.002 * out_f;
+    if (deepest(ga, gb) < -0.004) break;
+  }
+  Particles p;
+  p.x = {{t.tip_x - 0.1, t.tip_y + 0.2}, {t.tip_x - 0.1, t.tip_y + 0.2}, ga};
+  const Eigen::Vector2d ends[3] = {{t.tip_x + 0.3, t.tip_y - 0.01}, {t.tip_x - 0.1, t.tip_y - 0.1}, gb};
+  fehost::RunResult r;
+  r.u = Eigen::MatrixXd::Zero(2, 3);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_GT(g_at(p.x[i]), 0.0) << i;
+    ASSERT_GT(g_at(ends[i]), 0.0) << i;
+    r.u.col(i) = ends[i] - p.x[i];
+  }
+  ASSERT_LT(deepest(p.x[0], ends[0]), -0.05);  // across the edge, deep
+  ASSERT_GT(deepest(p.x[1], ends[1]), 0.0);    // past the edge, outside
+  const double graze = deepest(p.x[2], ends[2]);  // through the edge's skin
+  ASSERT_LT(graze, 0.0);
+  ASSERT_GT(graze, -0.01);
+  EXPECT_EQ(passed_through_tool(p, r, t, 0.04), 0);
+  r.u.col(0).setZero();
+  EXPECT_EQ(passed_through_tool(p, r, t, 0.04), -1);  // the graze stays above -depth/2
+  EXPECT_EQ(passed_through_tool(p, r, t, -2 * graze / 1.01), 2);
+}
+
 // A step whose body has no triangle left fails like the text of its deck
 // would (numel = 0 in the control record), not inside fehost.
 TEST(DriverDeck, DeckWithoutElementsFailsCleanly) {
