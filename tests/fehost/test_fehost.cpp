@@ -90,6 +90,37 @@ void tension_bcs(const Block& b, double du, DeckSpec& s, bool clamped = false) {
            std::to_string(b.node(b.nx, b.ny)) + ", 0, " + num(du) + ", 0\n";
 }
 
+// The Newton tests' deck: the 8 x 4 block (distorted) pulled by 0.12 with
+// clamped ends (inhomogeneous plastic flow, USER 1); batch: the BATCh body.
+const Block kClamped = make_block(8, 4, 4.0, 2.0, 0.3);
+DeckSpec clamped_tension(const std::string& batch) {
+  DeckSpec s;
+  tension_bcs(kClamped, 0.12, s, true);
+  s.batch = batch;
+  s.after = kRamp;
+  return s;
+}
+
+// PREDictor rates = scale * u (a solution's displacements), node by node
+std::vector<double> rates_of(const Eigen::MatrixXd& u, double scale = 1.0) {
+  std::vector<double> v(u.size());
+  for (long n = 0; n < u.cols(); ++n)
+    for (long i = 0; i < u.rows(); ++i) v[u.rows() * n + i] = scale * u(i, n);
+  return v;
+}
+
+// The cutback tests' deck: USER 5 fails where u - u_n > 0.006, the block is
+// pulled by 0.01 in one step.
+DeckSpec failing_step(const Block& b) {
+  DeckSpec s;
+  s.user = 5;
+  s.material = "1000, 0.25, 0.006";
+  tension_bcs(b, 0.01, s);
+  s.batch = time_loop(1, 1.0, 5);
+  s.after = kRamp;
+  return s;
+}
+
 double right_force(const Block& b, const fehost::RunResult& r) {
   double f = 0;
   for (int j = 0; j <= b.ny; ++j) f += r.reaction(0, b.node(b.nx, j) - 1);
@@ -363,11 +394,8 @@ TEST(FehostTension, ReactionEqualsMaterialPointAtEveryStep) {
 // load step fall quadratically, r_{k+1} <= C r_k^2, once below 1e-2.
 TEST(FehostNewton, ConvergesQuadraticallyOnElastoplasticDeck) {
   if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
-  const Block b = make_block(8, 4, 4.0, 2.0, 0.3);
-  DeckSpec s;
-  tension_bcs(b, 0.12, s, true);  // clamped ends: inhomogeneous plastic flow
-  s.batch = time_loop(3, 1.0 / 3, 25);
-  s.after = kRamp;
+  const Block& b = kClamped;
+  const DeckSpec s = clamped_tension(time_loop(3, 1.0 / 3, 25));
   fehost::RunOptions o = quiet_opts(false);
   o.quiet = false;
   testing::internal::CaptureStdout();
@@ -410,11 +438,8 @@ TEST(FehostNewton, ConvergesQuadraticallyOnElastoplasticDeck) {
 // converged state, and the searched steps are reported.
 TEST(FehostNewton, LineSearchKeepsTheSolution) {
   if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
-  const Block b = make_block(8, 4, 4.0, 2.0, 0.3);
-  DeckSpec s;
-  tension_bcs(b, 0.12, s, true);
-  s.batch = "  TOL,,1e-24\n" + time_loop(2, 0.5, 30);
-  s.after = kRamp;
+  const Block& b = kClamped;
+  DeckSpec s = clamped_tension("  TOL,,1e-24\n" + time_loop(2, 0.5, 30));
   const fehost::RunResult plain =
       fehost::solve(fehost::parse_deck_string(deck_text(b, s), "ls0.inp"), quiet_opts(false));
   s.batch = "  TOL,,1e-24\n  LINE,,0.5\n" + time_loop(2, 0.5, 30);
@@ -434,15 +459,11 @@ TEST(FehostNewton, LineSearchKeepsTheSolution) {
 
 // PREDictor (an extrapolation start): the same converged state as FEAP's
 // start at u_n, in fewer iterations when the rates are close to the
-// solution's; with the exact solution's rates a step converges at once.
-// Sub-steps of a cut-back step start from the predictor too.
+// solution's, also when they are far off (from which it retries at u_n).
 TEST(FehostPredictor, SameStateFewerIterations) {
   if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
-  const Block b = make_block(8, 4, 4.0, 2.0, 0.3);
-  DeckSpec s;
-  tension_bcs(b, 0.12, s, true);
-  s.batch = "  TOL,,1e-24\n" + time_loop(2, 0.5, 30);
-  s.after = kRamp;
+  const Block& b = kClamped;
+  const DeckSpec s = clamped_tension("  TOL,,1e-24\n" + time_loop(2, 0.5, 30));
   const fehost::Deck plain_deck = fehost::parse_deck_string(deck_text(b, s), "p0.inp");
   const fehost::RunResult plain = fehost::solve(plain_deck, quiet_opts(false));
   ASSERT_TRUE(plain.ok) << plain.message;
@@ -450,9 +471,7 @@ TEST(FehostPredictor, SameStateFewerIterations) {
   auto with_rates = [&](double scale, const char* name) {
     fehost::Deck d = plain_deck;
     d.file = name;
-    d.pred.assign(2 * (size_t)b.numnp(), 0.0);
-    for (int n = 0; n < b.numnp(); ++n)
-      for (int i = 0; i < 2; ++i) d.pred[2 * n + i] = scale * plain.u(i, n);  // u(t=1) / 1
+    d.pred = rates_of(plain.u, scale);  // u(t = 1) / 1
     return fehost::solve(d, quiet_opts(false));
   };
   // rates of the mean motion: each step starts at u_n + 0.5 u(1)
@@ -491,9 +510,7 @@ TEST(FehostPredictor, ExactRatesConvergeInTheFirstIteration) {
   const fehost::RunResult plain = fehost::solve(d, quiet_opts(false));
   ASSERT_TRUE(plain.ok) << plain.message;
   ASSERT_GE(plain.newton_iterations[0], 3);
-  d.pred.assign(2 * (size_t)b.numnp(), 0.0);
-  for (int n = 0; n < b.numnp(); ++n)
-    for (int i = 0; i < 2; ++i) d.pred[2 * n + i] = plain.u(i, n);
+  d.pred = rates_of(plain.u);
   const fehost::RunResult pr = fehost::solve(d, quiet_opts(false));
   ASSERT_TRUE(pr.ok) << pr.message;
   EXPECT_EQ(pr.newton_iterations[0], 1);
@@ -531,11 +548,8 @@ TEST(FehostPredictor, RigidMotionConvergesInTheFirstIteration) {
 // fewer element passes; Newton stays quadratic.
 TEST(FehostNewton, LineSearchTangentPassGivesIdenticalIterates) {
   if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
-  const Block b = make_block(8, 4, 4.0, 2.0, 0.3);
-  DeckSpec s;
-  tension_bcs(b, 0.12, s, true);
-  s.batch = "  LINE,,0.5\n" + time_loop(2, 0.5, 30) + "  REAC\n  STRE,NODE\n";
-  s.after = kRamp;
+  const Block& b = kClamped;
+  DeckSpec s = clamped_tension("  LINE,,0.5\n" + time_loop(2, 0.5, 30) + "  REAC\n  STRE,NODE\n");
   const fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "lsk.inp");
   fehost::RunResult r[2];
   std::string log[2];
@@ -914,13 +928,8 @@ TEST(FehostLoads, ForcesAndDisplacementsFollowProp) {
 // du_fail: the full step fails, two half steps succeed.
 TEST(FehostCutback, HalvesTheStepUntilItConverges) {
   const Block b = make_block(3, 2, 3.0, 2.0, 0.2);
-  DeckSpec s;
-  s.user = 5;
-  s.material = "1000, 0.25, 0.006";
-  tension_bcs(b, 0.01, s);
-  s.batch = time_loop(1, 1.0, 5);
-  s.after = kRamp;
-  const fehost::RunResult r = fehost::solve(fehost::parse_deck_string(deck_text(b, s), "cut.inp"), quiet_opts());
+  const fehost::RunResult r =
+      fehost::solve(fehost::parse_deck_string(deck_text(b, failing_step(b)), "cut.inp"), quiet_opts());
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.cutbacks, 1);
   EXPECT_EQ(r.newton_iterations.size(), 2u);
@@ -933,18 +942,10 @@ TEST(FehostCutback, HalvesTheStepUntilItConverges) {
 // solution (0.01) fails; then the run is the plain one, bit for bit.
 TEST(FehostCutback, AStepThatFailsFromThePredictorIsRetriedFromUn) {
   const Block b = make_block(3, 2, 3.0, 2.0, 0.2);
-  DeckSpec s;
-  s.user = 5;
-  s.material = "1000, 0.25, 0.006";
-  tension_bcs(b, 0.01, s);
-  s.batch = time_loop(1, 1.0, 5);
-  s.after = kRamp;
-  fehost::Deck d = fehost::parse_deck_string(deck_text(b, s), "cutp.inp");
+  fehost::Deck d = fehost::parse_deck_string(deck_text(b, failing_step(b)), "cutp.inp");
   const fehost::RunResult plain = fehost::solve(d, quiet_opts());
   ASSERT_TRUE(plain.ok) << plain.message;
-  d.pred.assign(2 * (size_t)b.numnp(), 0.0);
-  for (int n = 0; n < b.numnp(); ++n)
-    for (int i = 0; i < 2; ++i) d.pred[2 * n + i] = plain.u(i, n);
+  d.pred = rates_of(plain.u);
   const fehost::RunResult r = fehost::solve(d, quiet_opts());
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.predictor_retries, 1);
