@@ -219,11 +219,12 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     fehost::RunResult r = solve_deck(deck, hooks.threads);
     const double t_solve = secs(t2);
     if (hooks.on_solved) hooks.on_solved(step + 1, deck, r);
-    // a converged step in which a particle went through the tool is a failed
-    // step (depth 0.1 H: penalty penetrations stay near 0.01 H)
+    // a converged step in which a particle jumped more than 2 H (20 drive
+    // increments of h/10) through the tool is a failed step (depth 0.1 H:
+    // penalty penetrations stay below 0.03 H)
     std::string why = r.message;
     if (r.ok && cutting) {
-      const int k = passed_through_tool(p, r, tool, 0.1 * p.H);
+      const int k = passed_through_tool(p, r, tool, 0.1 * p.H, 2 * p.H);
       if (k >= 0) {
         char b[200];
         std::snprintf(b, sizeof b, "particle %d went through the tool, from (%.6g, %.6g) to (%.6g, %.6g)", k,

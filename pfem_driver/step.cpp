@@ -190,12 +190,12 @@ double max_penetration(const Particles& p, const Mesh& m, const pfem_contact_par
 }
 
 int passed_through_tool(const Particles& p, const fehost::RunResult& r, const pfem_contact_params& tool,
-                        double depth) {
+                        double depth, double length) {
   const double box = tool.face_length + tool.edge_radius;
   for (size_t i = 0; i < p.size(); ++i) {
     const Eigen::Vector2d a = p.x[i], u(r.u(0, i), r.u(1, i));
     const double len = u.norm();
-    if (!(len > depth)) continue;  // a path shorter than depth cannot reach depth
+    if (!(len > std::max(depth, length))) continue;  // shorter than depth cannot reach depth
     if (std::min(std::abs(a.x() - tool.tip_x), std::abs(a.x() + u.x() - tool.tip_x)) > box + len ||
         std::min(std::abs(a.y() - tool.tip_y), std::abs(a.y() + u.y() - tool.tip_y)) > box + len)
       continue;

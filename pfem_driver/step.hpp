@@ -62,13 +62,16 @@ Bc make_bc(const Case& c, const Particles& p, Mesh& m, double du, double s0, dou
 std::vector<int> contact_candidates(const Case& c, const Particles& p, const Mesh& m,
                                     const pfem_contact_params& tool, double du);
 
-// A particle whose straight path x -> x + u over a solved step went through
-// the tool: some point of it deeper than depth/2 inside (every path that
-// reaches depth is found; samples depth/2 apart), or -1.  A Newton iterate can
-// carry a node across the tool's edge to the far side, outside again, where
-// the penalty contact holds it: an equilibrium the rigid tool forbids.
+// A particle that moved farther than `length` in a solved step and whose
+// straight path x -> x + u went through the tool: some point of it deeper
+// than depth/2 inside (every such path that reaches depth is found; samples
+// depth/2 apart), or -1.  A Newton iterate can carry a node across the tool's
+// edge to the far side, outside again, where the penalty contact holds it: an
+// equilibrium the rigid tool forbids.  (A particle sliding around the rounded
+// edge in contact moves up to about one lattice spacing in a step; its chord
+// cuts the edge, so short paths are not checked.)
 int passed_through_tool(const Particles& p, const fehost::RunResult& r, const pfem_contact_params& tool,
-                        double depth);
+                        double depth, double length);
 
 // Largest penetration max(0, -g) of a meshed particle into the tool.
 double max_penetration(const Particles& p, const Mesh& m, const pfem_contact_params& tool);

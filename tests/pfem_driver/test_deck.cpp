@@ -324,7 +324,7 @@ TEST(DriverDeck, PredictorRatesAndKey) {
 
 // passed_through_tool: a path across the tool's edge is found even when both
 // ends lie outside (the far one under the flank), a path grazing the edge is
-// not; the depth that counts is depth/2.
+// not; the depth that counts is depth/2; paths up to `length` are skipped.
 TEST(DriverStep, PathThroughTheToolIsFound) {
   RealStep s = real_step();
   const pfem_contact_params& t = s.tool;
@@ -364,10 +364,11 @@ TEST(DriverStep, PathThroughTheToolIsFound) {
   const double graze = deepest(p.x[2], ends[2]);  // through the edge's skin
   ASSERT_LT(graze, 0.0);
   ASSERT_GT(graze, -0.01);
-  EXPECT_EQ(passed_through_tool(p, r, t, 0.04), 0);
+  EXPECT_EQ(passed_through_tool(p, r, t, 0.04, 0.4), 0);
+  EXPECT_EQ(passed_through_tool(p, r, t, 0.04, r.u.col(0).norm()), -1);  // paths up to `length` are not checked
   r.u.col(0).setZero();
-  EXPECT_EQ(passed_through_tool(p, r, t, 0.04), -1);  // the graze stays above -depth/2
-  EXPECT_EQ(passed_through_tool(p, r, t, -2 * graze / 1.01), 2);
+  EXPECT_EQ(passed_through_tool(p, r, t, 0.04, 0), -1);  // the graze stays above -depth/2
+  EXPECT_EQ(passed_through_tool(p, r, t, -2 * graze / 1.01, 0), 2);
 }
 
 // A step whose body has no triangle left fails like the text of its deck
