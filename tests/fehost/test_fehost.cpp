@@ -498,6 +498,28 @@ TEST(FehostPredictor, SameStateFewerIterations) {
   EXPECT_NEAR((far.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-10);
 }
 
+// With LINE, three times the motion stalls the line search (s < 0.01 twice);
+// the step is retried from u_n at once and ends in the plain run's state.
+TEST(FehostPredictor, StalledLineSearchRetriesFromUn) {
+  if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
+  const DeckSpec s = clamped_tension("  TOL,,1e-24\n  LINE,,0.4\n" + time_loop(2, 0.5, 30));
+  const fehost::Deck plain_deck = fehost::parse_deck_string(deck_text(kClamped, s), "s0.inp");
+  const fehost::RunResult plain = fehost::solve(plain_deck, quiet_opts(false));
+  ASSERT_TRUE(plain.ok) << plain.message;
+  fehost::Deck d = plain_deck;
+  d.pred = rates_of(plain.u, 3.0);
+  fehost::RunOptions o = quiet_opts(false);
+  o.quiet = false;
+  testing::internal::CaptureStdout();
+  const fehost::RunResult r = fehost::solve(d, o);
+  const std::string log = testing::internal::GetCapturedStdout();
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_GE(r.predictor_retries, 1);
+  EXPECT_NE(log.find("line search stalled (s < 0.01 twice) from the predictor"), std::string::npos) << log;
+  EXPECT_EQ(r.cutbacks, 0);
+  EXPECT_NEAR((r.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-10);
+}
+
 TEST(FehostPredictor, ExactRatesConvergeInTheFirstIteration) {
   if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
   const Block b = make_block(6, 3, 3.0, 1.5, 0.3);
