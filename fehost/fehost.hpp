@@ -96,6 +96,7 @@ struct RunResult {
   std::vector<StepRecord> steps;       // per converged load step, in order
   int cutbacks = 0;
   int predictor_retries = 0;    // load steps retried from u_n after failing from the PREDictor
+  int predictor_iterations = 0; // the Newton iterations of those failed starts (not in newton_iterations)
   double time = 0;              // ttim at the end (last converged time)
   double prop = 0;              // proportional load factor at that time
   std::string linear_solver;    // "cholmod", "umfpack" or "cholmod+umfpack"

@@ -273,6 +273,7 @@ struct LinearSolver::Impl {
   // the split (linsolve_split.hpp): tried once per pattern, on while it works
   detail::SplitCholesky split;
   bool split_tried = false, split_on = false, use_split = false;
+  bool split_failed = false;  // the split was given up for a tangent that was not SPD
   std::unique_ptr<Team> team;  // 2 threads for the split's subdomains
   // UMFPACK on an upper-only pattern: both triangles, entry k from Ax[from[k]]
   std::vector<int> fp, fi, from;
@@ -358,6 +359,13 @@ int LinearSolver::split_separator() const { return m_->split_on ? m_->split.sepa
 bool LinearSolver::concurrent_blas() { return detail::blas_info().concurrent; }
 std::string LinearSolver::blas_name() { return detail::blas_info().name; }
 
+bool LinearSolver::last_cholesky() const { return m_->use_chol; }
+
+void LinearSolver::allow_cholesky() {
+  m_->chol_ok = true;
+  if (m_->split_failed) m_->split_tried = m_->split_failed = false;  // analysed again
+}
+
 std::string LinearSolver::used() const {
   if (m_->ever_chol && m_->ever_umf) return "cholmod+umfpack";
   if (m_->ever_umf) return "umfpack";
@@ -391,6 +399,7 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
       // not positive definite or failed: the single factor decides (CHOLMOD, then UMFPACK)
       split_why_ = w;
       s.split_on = false;
+      s.split_failed = true;
       s.split.clear();
     }
     if (!s.L) {

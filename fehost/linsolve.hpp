@@ -75,6 +75,11 @@ class LinearSolver {
   static std::string blas_name();
 
   const std::string& why() const { return why_; }
+  // the last successful factor() was a Cholesky factorisation (CHOLMOD, split or not)
+  bool last_cholesky() const;
+  // CHOLMOD (and the split) again at the next factor() after a tangent that
+  // was not positive definite moved this pattern to UMFPACK
+  void allow_cholesky();
   // "cholmod", "umfpack" or "cholmod+umfpack": what factor() used so far.
   std::string used() const;
   // CHOLMOD's symbolic analysis: non-zeros of L and flops of one factorisation

@@ -977,7 +977,6 @@ class Host {
   bool tangent_ready_ = false;
   bool predictor_ = true;  // PREDictor in use (false while a step is retried from u_n)
   bool predicted_ = false;  // this Newton loop started from it
-  int stalled_ = 0;         // consecutive line-search steps s < 0.01
   int fail_el_ = 0, fail_code_ = 0;
 
   std::string element_failure() const {
@@ -1032,6 +1031,14 @@ class Host {
     // has a first energy at round-off that no iteration gets below)
     const double e_start = ref && predicted_ ? start_energy() : 0.0;
     if (!linear_solve(why)) return false;
+    // from the PREDictor: a symmetric tangent that is not positive definite.
+    // Over-predicted plastic flow makes it so; from there the line search
+    // stalls at s ~ 0.001 (cutting runs) and the pattern would stay on UMFPACK
+    // (5-6x CHOLMOD's time) for the step: retried from u_n at once
+    if (predicted_ && sym_ && !lin_.last_cholesky()) {
+      why = "the tangent at the predicted state is not positive definite";
+      return false;
+    }
     double energy = 0;
     for (int k = 0; k < neq_; ++k) energy += sol_[k] * R_[k];
     energy = std::fabs(energy);
@@ -1067,14 +1074,6 @@ class Host {
                  (first && rnorm0_ == 0.0);
     if (iter_ > 3 && rnorm > 1e8 * std::max(rnorm0_, 1e-300)) {
       why = "Newton diverges (residual ratio " + std::to_string(rratio) + ")";
-      return false;
-    }
-    // from the PREDictor: a line search stalled at s < 0.01 twice in a row does
-    // not recover (cutting runs: it stays there to the end of the loop); the
-    // step is retried from u_n at once
-    stalled_ = s < 0.01 ? stalled_ + 1 : 0;
-    if (predicted_ && !converged_ && stalled_ >= 2) {
-      why = "line search stalled (s < 0.01 twice) from the predictor";
       return false;
     }
     return true;
@@ -1260,7 +1259,6 @@ class Host {
     if (!keep_ref_) rnorm0_ = e0_ = 0;
     unaccepted_ = true;
     predicted_ = false;
-    stalled_ = 0;
     if (!cont && predictor_ && !dk_.pred.empty()) predict();
     const int n = (int)loop.v[0];
     for (int k = 0; k < n; ++k) {
@@ -1348,7 +1346,9 @@ class Host {
       // and its cutbacks too
       if (!opt_.quiet) std::printf("   *PREDICTOR* %s: the step again from u_n\n", why.c_str());
       ++res_.predictor_retries;
+      res_.predictor_iterations += iter_;
       back_to_accepted();
+      lin_.allow_cholesky();
       predictor_ = false;
       ok = newton(loop, why, cont);
     }

@@ -267,6 +267,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     S.u = u;
     S.newton += newton;
     S.predictor_retries += r.predictor_retries;
+    S.predictor_iterations += r.predictor_iterations;
 
     const double pen = cutting ? max_penetration(p, mesh, tool) : 0;
     S.max_penetration = std::max(S.max_penetration, pen);
@@ -301,12 +302,12 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
       char b[512];
       std::snprintf(b, sizeof b,
                     "step %d u %.6g du %.4g | %zu elements, %zu boundary segments, %zu loops, %zu without "
-                    "element (%zu isolated, %zu singular edges), %d held floating | %zu contact | newton %d cutbacks %d predictor retries %d | "
+                    "element (%zu isolated, %zu singular edges), %d held floating | %zu contact | newton %d cutbacks %d predictor retries %d (%d iterations) | "
                     "F %.6g %.6g contact %.6g %.6g pen %.3g | mesh %.3fs bc %.3fs deck %.3fs solve %.3fs update %.3fs "
                     "output %.3fs",
                     step, u, du, mesh.tri.size(), mesh.shape.boundary.size(), mesh.shape.loops.size(),
                     mesh.unmeshed.size(), mesh.shape.isolated.size(), mesh.shape.singular_edges.size(),
-                    bc.floating, spec.contact.size(), newton, r.cutbacks, r.predictor_retries, F.rx, F.ry, F.cx, F.cy, pen, t_mesh, t_bc, t_deck,
+                    bc.floating, spec.contact.size(), newton, r.cutbacks, r.predictor_retries, r.predictor_iterations, F.rx, F.ry, F.cx, F.cy, pen, t_mesh, t_bc, t_deck,
                     t_solve, t_update, t_output);
       say(b);
     }
@@ -333,8 +334,9 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
   S.final_mesh = mesh;
   if (S.exit_code == 0) {
     char b[256];
-    std::snprintf(b, sizeof b, "done: %d steps, u = %.6g, %d Newton iterations, %d retries, %d predictor retries, %.2f s",
-                  S.steps, S.u, S.newton, S.retries, S.predictor_retries, secs(t_start));
+    std::snprintf(b, sizeof b,
+                  "done: %d steps, u = %.6g, %d Newton iterations, %d retries, %d predictor retries (%d iterations), %.2f s",
+                  S.steps, S.u, S.newton, S.retries, S.predictor_retries, S.predictor_iterations, secs(t_start));
     S.message = b;
   }
   say(S.message);

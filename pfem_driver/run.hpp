@@ -22,6 +22,7 @@ struct RunSummary {
   std::string message;
   int steps = 0, newton = 0, retries = 0;
   int predictor_retries = 0;    // steps fehost retried from rest after failing from the predictor
+  int predictor_iterations = 0; // the Newton iterations of those failed starts
   double u = 0;                 // drive reached
   double max_penetration = 0;   // largest tool penetration of any meshed particle after any step
   bool separated = false;       // tensile: the grips are no longer connected by the mesh

@@ -498,9 +498,10 @@ TEST(FehostPredictor, SameStateFewerIterations) {
   EXPECT_NEAR((far.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-10);
 }
 
-// With LINE, three times the motion stalls the line search (s < 0.01 twice);
-// the step is retried from u_n at once and ends in the plain run's state.
-TEST(FehostPredictor, StalledLineSearchRetriesFromUn) {
+// Three times the motion: the tangent at the over-predicted plastic state is
+// not positive definite; the step is retried from u_n at once (back on
+// CHOLMOD) and ends in the plain run's state.
+TEST(FehostPredictor, IndefiniteTangentRetriesFromUn) {
   if (!have_user1()) GTEST_SKIP() << "USER 1 (elmt/elmt01.f) not built in";
   const DeckSpec s = clamped_tension("  TOL,,1e-24\n  LINE,,0.4\n" + time_loop(2, 0.5, 30));
   const fehost::Deck plain_deck = fehost::parse_deck_string(deck_text(kClamped, s), "s0.inp");
@@ -515,7 +516,10 @@ TEST(FehostPredictor, StalledLineSearchRetriesFromUn) {
   const std::string log = testing::internal::GetCapturedStdout();
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_GE(r.predictor_retries, 1);
-  EXPECT_NE(log.find("line search stalled (s < 0.01 twice) from the predictor"), std::string::npos) << log;
+  EXPECT_EQ(r.predictor_iterations, r.predictor_retries);  // found in the first iteration
+  EXPECT_NE(log.find("the tangent at the predicted state is not positive definite"), std::string::npos) << log;
+  EXPECT_EQ(plain.linear_solver, "cholmod");
+  EXPECT_EQ(r.linear_solver, "cholmod+umfpack");  // the one factorisation that found it
   EXPECT_EQ(r.cutbacks, 0);
   EXPECT_NEAR((r.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-10);
 }
@@ -971,6 +975,7 @@ TEST(FehostCutback, AStepThatFailsFromThePredictorIsRetriedFromUn) {
   const fehost::RunResult r = fehost::solve(d, quiet_opts());
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.predictor_retries, 1);
+  EXPECT_EQ(r.predictor_iterations, 1);  // the element fails in the first
   EXPECT_EQ(plain.predictor_retries, 0);
   EXPECT_EQ(r.cutbacks, plain.cutbacks);
   EXPECT_EQ(r.newton_iterations, plain.newton_iterations);
