@@ -359,11 +359,8 @@ int LinearSolver::split_separator() const { return m_->split_on ? m_->split.sepa
 bool LinearSolver::concurrent_blas() { return detail::blas_info().concurrent; }
 std::string LinearSolver::blas_name() { return detail::blas_info().name; }
 
-bool LinearSolver::last_cholesky() const { return m_->use_chol; }
-
-void LinearSolver::allow_cholesky() {
-  m_->chol_ok = true;
-  if (m_->split_failed) m_->split_tried = m_->split_failed = false;  // analysed again
+void LinearSolver::allow_split() {
+  if (m_->split_failed) m_->split_tried = m_->split_failed = false;
 }
 
 std::string LinearSolver::used() const {
@@ -372,10 +369,11 @@ std::string LinearSolver::used() const {
   return "cholmod";
 }
 
-bool LinearSolver::factor(const double* Ax, bool symmetric) {
+bool LinearSolver::factor(const double* Ax, bool symmetric, bool lu_if_not_spd) {
   Impl& s = *m_;
   s.Ax = Ax;
   why_.clear();
+  not_spd_ = false;
   if (s.n == 0) return true;
   s.use_split = false;
   if (symmetric && s.chol_ok) {
@@ -448,6 +446,11 @@ bool LinearSolver::factor(const double* Ax, bool symmetric) {
     }
     if (s.cc.status != CHOLMOD_NOT_POSDEF) {
       why_ = "CHOLMOD factorisation failed (status " + std::to_string(s.cc.status) + ")";
+      return false;
+    }
+    if (!lu_if_not_spd) {
+      not_spd_ = true;
+      why_ = "the tangent is not positive definite";
       return false;
     }
     s.chol_ok = false;  // indefinite tangent (softening, buckling): LU from now on

@@ -26,8 +26,11 @@ class LinearSolver {
   void set_pattern(int n, const int* Ap, const int* Ai, bool upper_only = false);
 
   // Factorise the values Ax (on the pattern).  symmetric: every element
-  // matrix was symmetric.  false with why() on a singular matrix.
-  bool factor(const double* Ax, bool symmetric);
+  // matrix was symmetric.  false with why() on a singular matrix, and with
+  // lu_if_not_spd = false on a symmetric one that is not positive definite
+  // (not_spd() then; the pattern stays on CHOLMOD) instead of going to UMFPACK.
+  bool factor(const double* Ax, bool symmetric, bool lu_if_not_spd = true);
+  bool not_spd() const { return not_spd_; }
   // x = K^-1 b after a successful factor.
   bool solve(const double* b, double* x);
 
@@ -75,11 +78,9 @@ class LinearSolver {
   static std::string blas_name();
 
   const std::string& why() const { return why_; }
-  // the last successful factor() was a Cholesky factorisation (CHOLMOD, split or not)
-  bool last_cholesky() const;
-  // CHOLMOD (and the split) again at the next factor() after a tangent that
-  // was not positive definite moved this pattern to UMFPACK
-  void allow_cholesky();
+  // the split again (analysed anew) after a tangent that was not positive
+  // definite made factor() give it up
+  void allow_split();
   // "cholmod", "umfpack" or "cholmod+umfpack": what factor() used so far.
   std::string used() const;
   // CHOLMOD's symbolic analysis: non-zeros of L and flops of one factorisation
@@ -93,6 +94,7 @@ class LinearSolver {
   struct Impl;
   Impl* m_;
   std::string why_;
+  bool not_spd_ = false;
   double lnz_ = 0, flops_ = 0;
   bool serial_ = default_serial_cholmod();
   int threads_ = 1, split_mode_ = default_split_mode();

@@ -1030,13 +1030,13 @@ class Host {
     // du K du is when the start is close (an exact start, e.g. a rigid motion,
     // has a first energy at round-off that no iteration gets below)
     const double e_start = ref && predicted_ ? start_energy() : 0.0;
-    if (!linear_solve(why)) return false;
-    // from the PREDictor: a symmetric tangent that is not positive definite.
-    // Over-predicted plastic flow makes it so; from there the line search
-    // stalls at s ~ 0.001 (cutting runs) and the pattern would stay on UMFPACK
-    // (5-6x CHOLMOD's time) for the step: retried from u_n at once
-    if (predicted_ && sym_ && !lin_.last_cholesky()) {
-      why = "the tangent at the predicted state is not positive definite";
+    // from the PREDictor a symmetric tangent that is not positive definite is
+    // not factorised by LU: over-predicted plastic flow makes it so; from
+    // there the line search stalls at s ~ 0.001 (cutting runs) and the pattern
+    // would stay on UMFPACK (5-6x CHOLMOD's time) for the step.  The step is
+    // retried from u_n at once.
+    if (!linear_solve(why)) {
+      if (predicted_ && lin_.not_spd()) why = "the tangent at the predicted state is not positive definite";
       return false;
     }
     double energy = 0;
@@ -1085,7 +1085,7 @@ class Host {
     {
       Timer t(res_.timing.factor, &res_.timing.cpu_factor);
       ++res_.timing.factorizations;
-      okf = lin_.factor(Ax_.data(), sym_);
+      okf = lin_.factor(Ax_.data(), sym_, !predicted_);
     }
     if (!okf) {
       why = lin_.why();
@@ -1348,7 +1348,7 @@ class Host {
       ++res_.predictor_retries;
       res_.predictor_iterations += iter_;
       back_to_accepted();
-      lin_.allow_cholesky();
+      lin_.allow_split();
       predictor_ = false;
       ok = newton(loop, why, cont);
     }

@@ -519,7 +519,7 @@ TEST(FehostPredictor, IndefiniteTangentRetriesFromUn) {
   EXPECT_EQ(r.predictor_iterations, r.predictor_retries);  // found in the first iteration
   EXPECT_NE(log.find("the tangent at the predicted state is not positive definite"), std::string::npos) << log;
   EXPECT_EQ(plain.linear_solver, "cholmod");
-  EXPECT_EQ(r.linear_solver, "cholmod+umfpack");  // the one factorisation that found it
+  EXPECT_EQ(r.linear_solver, "cholmod");  // no LU for the tangent that was not positive definite
   EXPECT_EQ(r.cutbacks, 0);
   EXPECT_NEAR((r.u - plain.u).cwiseAbs().maxCoeff(), 0.0, 1e-10);
 }
