@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
     if (!opt.quiet) {
       std::printf("fehost: t = %.6g, %zu load steps, %d cutbacks, %ld equations, solver %s\n", r.time,
                   r.newton_iterations.size(), r.cutbacks, r.neq, r.linear_solver.c_str());
+      if (!d.pred.empty())
+        std::printf("fehost: PREDictor: %d load steps retried from u_n (%d iterations)\n", r.predictor_retries,
+                    r.predictor_iterations);
       std::printf("fehost: time assembly %.3f s, factorisation %.3f s, solve %.3f s, total %.3f s\n",
                   r.timing.assemble, r.timing.factor, r.timing.solve, r.timing.total);
       for (const auto& f : r.files) std::printf("  wrote %s\n", f.c_str());
