@@ -221,7 +221,7 @@ RunSummary run_case(const Case& c, const std::string& out, const RunHooks& hooks
     if (hooks.on_solved) hooks.on_solved(step + 1, deck, r);
     // a converged step in which a particle jumped more than 2 H (20 drive
     // increments of h/10) through the tool is a failed step (depth 0.1 H:
-    // penalty penetrations stay below 0.03 H)
+    // penalty penetrations reach 0.032 H at most)
     std::string why = r.message;
     if (r.ok && cutting) {
       const int k = passed_through_tool(p, r, tool, 0.1 * p.H, 2 * p.H);
