@@ -975,7 +975,7 @@ class Host {
   // Ax_, R_ and Rall_ are an isw 3 pass at the current u (the line search's
   // accepted s = 1): the next TANG of this Newton loop uses them
   bool tangent_ready_ = false;
-  bool predictor_ = true;  // PREDictor in use (false while a step is retried from u_n)
+  bool predictor_ = true;  // PREDictor in use (false once this step was retried from u_n)
   bool predicted_ = false;  // this Newton loop started from it
   int fail_el_ = 0, fail_code_ = 0;
 
@@ -1287,14 +1287,10 @@ class Host {
   // over-predicted plastic state has a soft tangent where the material
   // unloads stiffly: newton_step then retries from u_n.)
   void predict() {
-    for (size_t g = 0; g < u_.size(); ++g) {
-      if (eq_[g] >= 0)
-        u_[g] = un_[g] + dt_ * dk_.pred[g];
-      else if (dk_.id[g])
-        u_[g] = target_[g];
-      du_iter_[g] = u_[g] - un_[g];
-    }
-    proj_current_ = reac_current_ = evaluated_ = tangent_ready_ = false;
+    std::vector<double> v(neq_, 0.0);  // dt v by equation
+    for (size_t g = 0; g < u_.size(); ++g)
+      if (eq_[g] >= 0) v[eq_[g]] = dt_ * dk_.pred[g];
+    apply_update(un_, 1.0, v);
     predicted_ = true;
   }
 
@@ -1340,8 +1336,9 @@ class Host {
     fatal_ = false;
     const bool cont = continue_step_;
     continue_step_ = false;
+    predictor_ = true;  // a retry below switches it off for this step
     bool ok = newton(loop, why, cont);
-    if (!ok && !fatal_ && !cont && predictor_ && !dk_.pred.empty()) {
+    if (!ok && !fatal_ && !cont && !dk_.pred.empty()) {
       // the step failed from the predictor: once more from u_n (FEAP's start),
       // and its cutbacks too
       if (!opt_.quiet) std::printf("   *PREDICTOR* %s: the step again from u_n\n", why.c_str());
@@ -1352,10 +1349,6 @@ class Host {
       predictor_ = false;
       ok = newton(loop, why, cont);
     }
-    struct Restore {
-      bool& p;
-      ~Restore() { p = true; }
-    } restore{predictor_};
     if (ok) {
       if (cont && !res_.newton_iterations.empty()) {  // the same load step, after AUGM
         res_.newton_iterations.back() += iter_;
