@@ -6,43 +6,13 @@
 #include <string>
 
 #include "pfem_driver/case.hpp"
+#include "tests/pfem_driver/case_test_util.hpp"
 
 using namespace pfem_driver;
+using pfem_driver_test::error_of;
+using pfem_driver_test::kGood;
 
 namespace {
-
-const char* kGood = R"(# a cutting case
-[case]
-problem = cutting
-[material]
-E = 210000   # MPa
-nu = 0.3
-sy = 235
-k = 2100
-m = 1
-[pfem]
-alpha = 0.8
-[geometry]
-h = 0.1
-length = 3
-height = 1.2
-[tool]
-depth_of_cut = 0.5
-rake_angle = 10
-clearance_angle = 7
-[drive]
-total = 1
-steps = 10
-)";
-
-std::string error_of(const std::string& text) {
-  try {
-    parse_case_string(text, "t.case");
-  } catch (const CaseError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 std::string replace(std::string s, const std::string& a, const std::string& b) {
   size_t p = s.find(a);

@@ -9,8 +9,11 @@
 #include "fehost/fehost.hpp"
 #include "pfem_driver/run.hpp"
 #include "pfem_driver/step.hpp"
+#include "tests/pfem_driver/case_test_util.hpp"
 
 using namespace pfem_driver;
+using pfem_driver_test::error_of;
+using pfem_driver_test::kGood;
 
 TEST(DriverDeck, RoundTripThroughTheFeapParser) {
   Case c = parse_case_string(
@@ -163,22 +166,6 @@ RealStep real_step() {
   return s;
 }
 
-// A cutting case with the required keys, [drive] last: keys can be appended.
-const std::string kDriveCase =
-    "[material]\nE = 210000\nnu = 0.3\nsy = 235\nk = 2100\nm = 1\n[pfem]\nalpha = 0.8\n[geometry]\nh = 0.2\n"
-    "length = 2\nheight = 1\n[tool]\ndepth_of_cut = 0.5\nrake_angle = 10\nclearance_angle = 7\n[drive]\n"
-    "total = 1\nsteps = 10\n";
-
-// The message of the CaseError parse_case_string(text, "t.case") throws; "" if it accepts the text.
-std::string case_error(const std::string& text) {
-  try {
-    parse_case_string(text, "t.case");
-  } catch (const CaseError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 }  // namespace
 
 // The deck built in memory and the text it is written as are the same deck:
@@ -260,9 +247,9 @@ TEST(DriverDeck, ToleranceKeyGoesIntoTheBatch) {
   EXPECT_EQ(tol_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 1e-12);
   s.c.drive.tolerance = 0;
   EXPECT_EQ(tol_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), -1.0);
-  EXPECT_EQ(parse_case_string(kDriveCase + "tolerance = 1e-10\n", "t.case").drive.tolerance, 1e-10);
-  EXPECT_THROW(parse_case_string(kDriveCase + "tolerance = 1\n", "t.case"), CaseError);
-  EXPECT_THROW(parse_case_string(kDriveCase + "tolerance = -1e-12\n", "t.case"), CaseError);
+  EXPECT_EQ(parse_case_string(kGood + "tolerance = 1e-10\n", "t.case").drive.tolerance, 1e-10);
+  EXPECT_THROW(parse_case_string(kGood + "tolerance = 1\n", "t.case"), CaseError);
+  EXPECT_THROW(parse_case_string(kGood + "tolerance = -1e-12\n", "t.case"), CaseError);
 }
 
 // [drive] line_search_tol: LINE,,line_search_tol in the step decks (default
@@ -275,9 +262,9 @@ TEST(DriverDeck, LineSearchTolKeyGoesIntoTheBatch) {
   EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), 0.8);
   s.c.drive.line_search = false;
   EXPECT_EQ(line_of(build_deck(s.c, s.p, s.m, s.bc, s.spec, "a.inp")), -1.0);
-  EXPECT_EQ(parse_case_string(kDriveCase + "line_search_tol = 0.5\n", "t.case").drive.line_search_tol, 0.5);
+  EXPECT_EQ(parse_case_string(kGood + "line_search_tol = 0.5\n", "t.case").drive.line_search_tol, 0.5);
   for (const char* bad : {"0", "1", "-0.2", "x"}) {
-    const std::string e = case_error(kDriveCase + "line_search_tol = " + bad + "\n");
+    const std::string e = error_of(kGood + "line_search_tol = " + bad + "\n");
     EXPECT_NE(e.find("line_search_tol"), std::string::npos) << bad << ": " << e;
     EXPECT_NE(e.find("t.case:"), std::string::npos) << bad << ": " << e;
   }
@@ -311,9 +298,9 @@ TEST(DriverDeck, PredictorRatesAndKey) {
   EXPECT_TRUE(predictor_rates(make_particles(s.c), 0.1).empty());
   s.spec.predictor.clear();
   EXPECT_TRUE(build_deck(s.c, s.p, s.m, s.bc, s.spec, "p.inp").pred.empty());
-  EXPECT_TRUE(parse_case_string(kDriveCase, "t.case").drive.predictor);
-  EXPECT_FALSE(parse_case_string(kDriveCase + "predictor = no\n", "t.case").drive.predictor);
-  const std::string e = case_error(kDriveCase + "predictor = maybe\n");
+  EXPECT_TRUE(parse_case_string(kGood, "t.case").drive.predictor);
+  EXPECT_FALSE(parse_case_string(kGood + "predictor = no\n", "t.case").drive.predictor);
+  const std::string e = error_of(kGood + "predictor = maybe\n");
   EXPECT_NE(e.find("predictor"), std::string::npos) << e;
   EXPECT_NE(e.find("yes or no"), std::string::npos) << e;
 }
